@@ -145,12 +145,23 @@ class GraphLink:
     tail_is_entity: bool
 
 
+Window = tuple[float, float]
+"""``(f_lo, f_hi)``: a part of a phase as fractions of its duration, ``0 <= f_lo <= f_hi <= 1``."""
+
+WHOLE_PHASE: Window = (0.0, 1.0)
+"""The window of a whole phase (a declared zone's, and every cut before fractional cuts)."""
+
+
 @dataclass(frozen=True, order=True)
 class Resolution:
     """A collision resolution (v_i, op_i, v_j, op_j): those two phases must not overlap.
 
     ``first_choice``/``second_choice`` make a side conditional on an alternative of its
     vertex (a position or a path); the resolution then binds only when both are chosen.
+    ``first_window``/``second_window`` narrow a side to the part of its phase in which the
+    robots touched (docs/model.md, fractional collision cuts): the part
+    ``[a + f_lo*(b - a), a + f_hi*(b - a)]`` of the phase ``[a, b]``; the whole phase
+    ``(0, 1)`` by default, the thesis's resolution.
     """
 
     first: int
@@ -159,6 +170,29 @@ class Resolution:
     second_phase: Phase
     first_choice: Choice = ()
     second_choice: Choice = ()
+    first_window: Window = WHOLE_PHASE
+    second_window: Window = WHOLE_PHASE
+
+    def __post_init__(self) -> None:
+        for lo, hi in (self.first_window, self.second_window):
+            if not 0.0 <= lo <= hi <= 1.0:
+                raise ValueError(f"a phase window needs 0 <= f_lo <= f_hi <= 1, got {lo}, {hi}")
+
+    @property
+    def whole(self) -> bool:
+        """Whether both sides are whole phases (the thesis's resolution)."""
+        return self.first_window == WHOLE_PHASE and self.second_window == WHOLE_PHASE
+
+    def pair(self) -> Resolution:
+        """The same two phases (and alternatives), whole: the identity of the phase pair."""
+        return Resolution(
+            self.first,
+            self.first_phase,
+            self.second,
+            self.second_phase,
+            self.first_choice,
+            self.second_choice,
+        )
 
     def normalised(self) -> Resolution:
         """The same resolution with the lower vertex index first (for de-duplication)."""
@@ -174,6 +208,8 @@ class Resolution:
                 self.first_phase,
                 self.second_choice,
                 self.first_choice,
+                self.second_window,
+                self.first_window,
             )
         return self
 
@@ -262,10 +298,20 @@ class CellGraph:
         return f"@{v.positions[k].name}" if kind == "position" else f"~{v.paths[k].label}"
 
     def describe(self, res: Resolution) -> str:
-        """``B2:M x C2:W`` (``B2@upper:W`` when a side names a position)."""
+        """``B2:M x C2:W`` (``B2@upper:W`` when a side names a position,
+        ``B2:M[0.25-0.6]`` when a side is a part of its phase)."""
         first = self.vertices[res.first].name + self.choice_label(res.first, res.first_choice)
         second = self.vertices[res.second].name + self.choice_label(res.second, res.second_choice)
-        return f"{first}:{res.first_phase} x {second}:{res.second_phase}"
+        first += f":{res.first_phase}{window_label(res.first_window)}"
+        second += f":{res.second_phase}{window_label(res.second_window)}"
+        return f"{first} x {second}"
+
+
+def window_label(window: Window) -> str:
+    """``[0.25-0.6]`` for a part of a phase, ``""`` for the whole phase."""
+    if window == WHOLE_PHASE:
+        return ""
+    return f"[{window[0]:.4g}-{window[1]:.4g}]"
 
 
 def _positions(vertex: Vertex) -> tuple[GraphPosition, ...]:

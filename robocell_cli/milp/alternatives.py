@@ -22,7 +22,12 @@ from robocell_cli.cell.graph import (
 )
 from robocell_cli.milp.constraints import IdleOptionLike, TangentCut
 from robocell_cli.milp.model import Expr, LinearModel, Var, total
-from robocell_cli.milp.variables import Frame, ScheduleVariables, add_order_variable
+from robocell_cli.milp.variables import (
+    Frame,
+    ScheduleVariables,
+    add_order_variable,
+    resolution_parts,
+)
 
 
 @dataclass
@@ -506,12 +511,13 @@ def conditional_resolutions(
     with ``r = 2 - c_i - c_j`` (c the selection of a side's position or path, 1 for a side
     without one) and ``M = omega + eps`` (in the time MILP omega = 1 and eps its largest
     transformed value), in free cycles of the energy MILP ``(L_i + L_j)/2 + eps``.
+    [a, b] is a side's phase, or the part of it in a fractional cut's window (docs/model.md
+    FC1-FC3), which is no longer than the phase, so the same M holds.
     """
     eps = graph.safety_gap
     for res in dict.fromkeys(r.normalised() for r in resolutions):
         order = add_order_variable(model, graph, xs, res)
-        a_i, b_i = xs.vertices[res.first].phase_interval(res.first_phase)
-        a_j, b_j = xs.vertices[res.second].phase_interval(res.second_phase)
+        (a_i, b_i), (a_j, b_j) = resolution_parts(xs, res)
         off = Expr.of(2.0) - choices.selected(res.first, res.first_choice)
         off = off - choices.selected(res.second, res.second_choice)
         tag = graph.describe(res)

@@ -17,6 +17,7 @@ from robocell_cli.milp.variables import (
     ScheduleVariables,
     VertexVariables,
     add_order_variable,
+    resolution_parts,
 )
 
 
@@ -180,21 +181,21 @@ def collision_resolutions(
     which is exact for cyclic schedules whose phase starts lie within one cycle of each
     other (anchored cycles).  In free-phase cycles starts span several cycles, so x_k is an
     integer shift wide enough for any two of them, which keeps the disjunction exact.
+
+    A fractional cut (beyond the thesis, docs/model.md eq. FC1-FC3) narrows a side to the
+    part of its phase in which the robots touched, ``[a + f_lo*(b - a), a + f_hi*(b - a)]``;
+    the same two inequalities then keep those parts apart (the whole phase is
+    ``f = (0, 1)``, the rule above unchanged).
     """
     eps = graph.safety_gap
     for res in dict.fromkeys(r.normalised() for r in resolutions):
         order = add_order_variable(model, graph, xs, res)
-        a_i, b_i = _phase(graph, xs, res.first, res.first_phase)
-        a_j, b_j = _phase(graph, xs, res.second, res.second_phase)
+        (a_i, b_i), (a_j, b_j) = resolution_parts(xs, res)
         tag = graph.describe(res)
         model.add_le(f"collision_first[{tag}]", b_i + frame.seconds(eps), a_j + frame.cycles(order))
         model.add_le(
             f"collision_second[{tag}]", b_j + frame.seconds(eps), a_i + frame.cycles(1 - order)
         )
-
-
-def _phase(graph: CellGraph, xs: ScheduleVariables, index: int, phase: str) -> tuple[Expr, Expr]:
-    return xs.vertices[index].phase_interval(phase)  # type: ignore[arg-type]
 
 
 def energy_tangents(

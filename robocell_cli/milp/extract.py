@@ -16,7 +16,7 @@ from robocell_cli.milp.build import BuiltModel
 from robocell_cli.milp.result import SolveResult
 from robocell_cli.schedule import RobotSchedule, Schedule, ScheduledVertex
 from robocell_cli.schedule.energy import chosen_draw, robot_energy, vertex_energy
-from robocell_cli.schedule.model import choice_text
+from robocell_cli.schedule.model import resolution_entry
 
 
 def _clean(x: float) -> float:
@@ -142,20 +142,7 @@ def read_schedule(
                 energy=robot_energy(initial_wait, vertex_energies, resting),
             )
         )
-    resolutions = []
-    for r in built.resolutions:
-        entry = [
-            graph.vertices[r.first].name,
-            r.first_phase,
-            graph.vertices[r.second].name,
-            r.second_phase,
-        ]
-        if r.first_choice or r.second_choice:
-            entry += [
-                choice_text(graph, r.first, r.first_choice),
-                choice_text(graph, r.second, r.second_choice),
-            ]
-        resolutions.append(tuple(entry))
+    resolutions = [resolution_entry(graph, r) for r in built.resolutions]
     return Schedule(
         cell=cell.name, cycle_time=omega, robots=tuple(robots), resolutions=tuple(resolutions)
     )

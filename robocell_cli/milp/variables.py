@@ -12,7 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from robocell_cli.cell.graph import CellGraph, Resolution
+from robocell_cli.cell.graph import WHOLE_PHASE, CellGraph, Resolution, Window
 from robocell_cli.cell.model import Phase
 from robocell_cli.milp.model import Expr, ExprLike, LinearModel, Var
 
@@ -62,6 +62,15 @@ class VertexVariables:
         if phase == "M":
             return Expr.of(self.start), end_of_movement
         return end_of_movement, end_of_movement + self.post_wait + self.complementary_wait
+
+    def phase_part(self, phase: Phase, window: Window) -> tuple[Expr, Expr]:
+        """The part ``[a + f_lo*(b - a), a + f_hi*(b - a)]`` of a phase's interval [a, b]
+        (docs/model.md, eq. FC1); the whole interval for the whole-phase window."""
+        a, b = self.phase_interval(phase)
+        if window == WHOLE_PHASE:
+            return a, b
+        length = b - a
+        return a + length * window[0], a + length * window[1]
 
     @property
     def finish(self) -> Expr:
@@ -139,3 +148,13 @@ def add_order_variable(
         var = model.add_var(name, float(-span), float(span + 1), integer=True)
     variables.order[res] = var
     return var
+
+
+def resolution_parts(
+    variables: ScheduleVariables, res: Resolution
+) -> tuple[tuple[Expr, Expr], tuple[Expr, Expr]]:
+    """The two intervals a resolution keeps apart: each side's phase, or the part of it in
+    its window (:meth:`VertexVariables.phase_part`)."""
+    first = variables.vertices[res.first].phase_part(res.first_phase, res.first_window)
+    second = variables.vertices[res.second].phase_part(res.second_phase, res.second_window)
+    return first, second

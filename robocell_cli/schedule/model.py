@@ -20,7 +20,7 @@ from collections.abc import Mapping
 from dataclasses import asdict, dataclass, field, replace
 from typing import Any
 
-from robocell_cli.cell.graph import CellGraph, Choice, Resolution
+from robocell_cli.cell.graph import WHOLE_PHASE, CellGraph, Choice, Resolution, Window
 from robocell_cli.cell.model import Phase
 
 
@@ -92,7 +92,10 @@ class Schedule:
         Per robot, in cell order.
     resolutions
         Collision resolutions the schedule claims to respect, as
-        ``[vertex, phase, vertex, phase]`` name lists.
+        ``[vertex, phase, vertex, phase]`` name lists (:func:`resolution_entry`), with each
+        side's alternative (``position:NAME``, ``path:LABEL`` or ``""``) where one is
+        conditional, and then each side's window (``"0.25..0.6"``) where one is a part of
+        its phase (a fractional cut).
     """
 
     cell: str
@@ -200,13 +203,19 @@ class Schedule:
         """:attr:`resolutions` as graph resolutions.
 
         An entry is ``[vertex, phase, vertex, phase]``, optionally followed by each side's
-        alternative, ``position:NAME``, ``path:LABEL`` or ``""`` (robots with alternatives).
+        alternative, ``position:NAME``, ``path:LABEL`` or ``""`` (robots with alternatives),
+        and then each side's window ``LO..HI`` (a fractional cut; absent: whole phases).
         """
         out = []
         for entry in self.resolutions:
             a, pa, b, pb = entry[:4]
             res = graph.resolution(a, pa, b, pb)  # type: ignore[arg-type]
             if len(entry) >= 6:
+                windows = (
+                    (parse_window(entry[6]), parse_window(entry[7]))
+                    if len(entry) == 8
+                    else (WHOLE_PHASE, WHOLE_PHASE)
+                )
                 res = Resolution(
                     res.first,
                     res.first_phase,
@@ -214,6 +223,7 @@ class Schedule:
                     res.second_phase,
                     _parse_choice(graph, res.first, entry[4]),
                     _parse_choice(graph, res.second, entry[5]),
+                    *windows,
                 )
             out.append(res)
         return out
@@ -265,6 +275,45 @@ def choice_text(graph: CellGraph, index: int, choice: Choice) -> str:
     return f"position:{v.positions[k].name}" if kind == "position" else f"path:{v.paths[k].label}"
 
 
+def window_text(window: Window) -> str:
+    """``"0.25..0.6"``: a resolution side's window as written in a schedule (exact floats)."""
+    return f"{window[0]!r}..{window[1]!r}"
+
+
+def parse_window(text: str) -> Window:
+    """Inverse of :func:`window_text`; ``ValueError`` naming the text if malformed."""
+    lo, sep, hi = text.partition("..")
+    try:
+        if not sep:
+            raise ValueError
+        window = (float(lo), float(hi))
+    except ValueError:
+        raise ValueError(f"a phase window is written 'LO..HI', got {text!r}") from None
+    if not 0.0 <= window[0] <= window[1] <= 1.0:
+        raise ValueError(f"a phase window needs 0 <= LO <= HI <= 1, got {text!r}")
+    return window
+
+
+def resolution_entry(graph: CellGraph, res: Resolution) -> tuple[str, ...]:
+    """A resolution as a schedule lists it: four names; six with the sides' alternatives
+    where one is conditional; eight with the sides' windows where one is a part of its
+    phase (old schedules, whole phases, read and write exactly as before)."""
+    entry = [
+        graph.vertices[res.first].name,
+        res.first_phase,
+        graph.vertices[res.second].name,
+        res.second_phase,
+    ]
+    if res.first_choice or res.second_choice or not res.whole:
+        entry += [
+            choice_text(graph, res.first, res.first_choice),
+            choice_text(graph, res.second, res.second_choice),
+        ]
+    if not res.whole:
+        entry += [window_text(res.first_window), window_text(res.second_window)]
+    return tuple(entry)
+
+
 def _parse_choice(graph: CellGraph, index: int, text: str) -> Choice:
     if not text:
         return ()
@@ -292,8 +341,12 @@ def _vertex_dict(v: ScheduledVertex) -> dict[str, Any]:
 
 
 def _resolution(names: Any) -> tuple[str, ...]:
-    """A resolution entry: four names, or six with each side's alternative."""
+    """A resolution entry: four names, six with each side's alternative, eight with each
+    side's window as well."""
     entry = tuple(str(x) for x in names)
-    if len(entry) not in (4, 6):
-        raise TypeError(f"a resolution has 4 or 6 entries, got {len(entry)}")
+    if len(entry) not in (4, 6, 8):
+        raise TypeError(f"a resolution has 4, 6 or 8 entries, got {len(entry)}")
+    if len(entry) == 8:
+        parse_window(entry[6])
+        parse_window(entry[7])
     return entry

@@ -15,7 +15,9 @@ Every rule about *when* something happens in a cycle lives here, with one time t
 - whether two phases repeated every omega come closer than a gap (the MILP's disjunction
   (3.14)-(3.22)): :func:`phases_overlap`, by the shifts that would separate them,
   :func:`separating_shifts`; where two non-empty phases overlap in time:
-  :func:`periodic_overlap`; the declared zones a schedule violates: :func:`zones_too_close`.
+  :func:`periodic_overlap`; the declared zones a schedule violates: :func:`zones_too_close`;
+- the part of a phase a fractional collision cut keeps apart: :func:`phase_part`,
+  :func:`resolution_intervals`.
 
 Times in s.
 """
@@ -26,7 +28,14 @@ import math
 from collections.abc import Collection
 from dataclasses import dataclass, replace
 
-from robocell_cli.cell.graph import DUMMY_SUFFIX, CellGraph, GraphLink, Resolution
+from robocell_cli.cell.graph import (
+    DUMMY_SUFFIX,
+    WHOLE_PHASE,
+    CellGraph,
+    GraphLink,
+    Resolution,
+    Window,
+)
 from robocell_cli.schedule.model import Schedule, ScheduledVertex
 
 Interval = tuple[float, float]
@@ -117,6 +126,27 @@ def phases_overlap(a: Interval, b: Interval, omega: float, gap: float, tol: floa
     separates them (:func:`separating_shifts`)."""
     lo, hi = separating_shifts(a, b, omega, gap, tol)
     return lo > hi
+
+
+def phase_part(interval: Interval, window: Window) -> Interval:
+    """The part of a phase ``[a, b]`` in a window of fractions of its duration,
+    ``[a + f_lo*(b - a), a + f_hi*(b - a)]`` (docs/model.md FC1); the phase itself for the
+    whole window."""
+    if window == WHOLE_PHASE:
+        return interval
+    a, b = interval
+    return a + window[0] * (b - a), a + window[1] * (b - a)
+
+
+def resolution_intervals(
+    graph: CellGraph, schedule: Schedule, res: Resolution
+) -> tuple[Interval, Interval]:
+    """The two intervals a resolution keeps apart in ``schedule``: each side's phase, or
+    its part in the side's window (:func:`phase_part`)."""
+    return (
+        phase_part(schedule.phase_interval(graph, res.first, res.first_phase), res.first_window),
+        phase_part(schedule.phase_interval(graph, res.second, res.second_phase), res.second_window),
+    )
 
 
 def zones_too_close(

@@ -4,7 +4,8 @@ It takes a cell and a schedule, nothing from any solver, and verifies what the t
 constraints demand: each robot's chain closes at omega (3.2/3.28), duration bounds
 (3.5/3.31), minimal post-waits (3.6/3.32), prior waits only where allowed (3.7/3.33),
 cycle starts (3.8/3.34), links with offset and height (3.9/3.10, 3.35/3.36), stay limits,
-and that the phases of every collision resolution it is given do not overlap, cyclically,
+and that the phases of every collision resolution it is given (or, for a fractional cut,
+the parts of them in its windows, docs/model.md FC1-FC3) do not overlap, cyclically,
 with the safety gap epsilon.  It recomputes the energy from the energy data it is given
 (those a result was optimised with), by default the cell's measured profiles.
 """
@@ -26,7 +27,12 @@ from robocell_cli.cell.model import Cell
 from robocell_cli.energy.sources import VertexEnergy, try_measured_energy
 from robocell_cli.schedule import Schedule, ScheduledVertex
 from robocell_cli.schedule.energy import evaluate
-from robocell_cli.schedule.timeline import link_events, phases_overlap, time_tolerance
+from robocell_cli.schedule.timeline import (
+    link_events,
+    phases_overlap,
+    resolution_intervals,
+    time_tolerance,
+)
 
 
 @dataclass(frozen=True)
@@ -116,8 +122,7 @@ def check_schedule(
             and schedule.chose(graph, r.second, r.second_choice)
         ):
             continue  # a side's alternative is not chosen: the zone does not apply
-        a = schedule.phase_interval(graph, r.first, r.first_phase)
-        b = schedule.phase_interval(graph, r.second, r.second_phase)
+        a, b = resolution_intervals(graph, schedule, r)
         if phases_overlap(a, b, omega, graph.safety_gap, tol):
             bad.append(
                 Violation(

@@ -31,6 +31,7 @@ from robocell_cli.schedule.timeline import (
     BAR_KINDS,
     cycle_of,
     link_events,
+    resolution_intervals,
     robot_bars,
     wrap,
     wrap_point,
@@ -107,7 +108,7 @@ def gantt(
     resolutions : sequence of Resolution, optional
         Resolved collisions (e.g. ``schedule.resolution_objects(graph)`` or
         :attr:`robocell_cli.solve.result.Result.resolutions`): dashed outlines around both
-        phases of each.
+        phases of each (around the parts of them in a fractional cut's windows).
 
     Returns
     -------
@@ -193,12 +194,9 @@ def gantt(
             )
 
         for k, res in enumerate(resolutions):
-            sides = (
-                ("first", res.first, res.first_phase),
-                ("second", res.second, res.second_phase),
-            )
-            for side, index, phase in sides:
-                start, end = schedule.phase_interval(graph, index, phase)
+            parts = resolution_intervals(graph, schedule, res)
+            sides = (("first", res.first, parts[0]), ("second", res.second, parts[1]))
+            for side, index, (start, end) in sides:
                 row = graph.vertices[index].robot
                 for p, (x0, x1) in enumerate(wrap(start, end, omega)):
                     ax.add_patch(
