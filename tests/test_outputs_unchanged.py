@@ -74,7 +74,8 @@ def test_optimise_output_is_unchanged(
     ],
 )
 def test_physics_optimise_output_is_unchanged(name: str, monkeypatch: pytest.MonkeyPatch) -> None:
-    """The physics cells against their capture (re-captured with issue 15's physics)."""
+    """The physics cells against their capture (re-captured with issue 15's physics, and
+    again with fractional collision cuts: tests/fixtures/outputs/README.md)."""
     compare = _compare_outputs()
     monkeypatch.chdir(ROOT)
     cell = name.removesuffix("-estimator")

@@ -169,47 +169,18 @@ def _simulated(cell: Cell, sim: PhysicsSimulator, schedule: object) -> float | N
     return None if outcome.collisions else outcome.energy
 
 
-#: Known failures (issue 15, docs/experiments.md "Done-when test"): at the time optimum the
-#: estimator pipeline's schedule simulates lower than optimise's (two robots 136.81 against
-#: 137.61 kJ, -0.6 %; turntable 70.05 against 74.63 kJ, -6.1 %).  Cause: a collision cut
-#: forbids any overlap of two whole phases (M or W), although the robots touch during part
-#: of them only, and each pipeline learns its cuts from the colliding schedules it met on
-#: the way.  Optimise (measured profiles) met colliding schedules the estimator pipeline
-#: never met and learned cuts the estimator pipeline has not (two robots: 2 such cuts;
-#: turntable: 3).  The estimator's schedule overlaps some of those phase pairs without
-#: contact (it simulates collision-free) but violates the cuts (the checker against
-#: optimise's cuts: two robots L2:M x R3:M; turntable L-place:M x W-spot3:W and
-#: L-place:M x W-spot4:M), so optimise cannot choose it.  Not a profile
-#: error: optimise's MILP predicts its own schedule within 0.1 %.  Strict, so a finer cut
-#: (per part of a phase) shows up as an unexpected pass.
-_CUTS_REASON = (
-    "whole-phase collision cuts learned from different colliding schedules: optimise's "
-    "loop learned cuts from colliding schedules the estimator pipeline never met; the "
-    "estimator's schedule overlaps those phases without contact (collision-free in "
-    "simulation) but violates the cuts {cuts}, so optimise cannot choose it "
-    "(docs/experiments.md)"
-)
-_CUTS_TWO_ROBOTS = pytest.mark.xfail(strict=True, reason=_CUTS_REASON.format(cuts="L2:M x R3:M"))
-_CUTS_TURNTABLE = pytest.mark.xfail(
-    strict=True,
-    reason=_CUTS_REASON.format(cuts="L-place:M x W-spot3:W and L-place:M x W-spot4:M"),
-)
-
-
 @pytest.mark.slow
-@pytest.mark.parametrize(
-    "name",
-    [
-        pytest.param("physics-two-robots", marks=_CUTS_TWO_ROBOTS),
-        "physics-three-robots",
-        pytest.param("physics-turntable", marks=_CUTS_TURNTABLE),
-    ],
-)
+@pytest.mark.parametrize("name", PHYSICS_CELLS)
 def test_no_other_schedule_simulates_lower_than_optimise(name: str) -> None:
     """At the protocol's cycle times (the collision-free time optimum and 15 % above it), the
     estimator pipeline, every uniform speed limit (10-100 % in 5 % steps) and the fastest
     schedule simulate no lower than optimise's answer less 0.5 % (collision-free ones;
-    a colliding alternative is not a schedule the cell could run)."""
+    a colliding alternative is not a schedule the cell could run).
+
+    With whole-phase collision cuts this failed on physics-two-robots and physics-turntable
+    at the time optimum (each pipeline learned cuts from the colliding schedules it met,
+    and optimise's excluded the estimator's collision-free, cheaper schedule); fractional
+    cuts (docs/model.md FC1-FC3) keep apart only the parts in which the robots touched."""
     from robocell_cli.estimator import estimated_energy_source
     from robocell_cli.solve.optimise import fastest_at_cycle, relaxed
 
