@@ -115,8 +115,10 @@ def test_loop_resolves_the_conflicts(solved: Solved) -> None:
     assert len(looped.iterations) >= 2
     first = looped.iterations[0]
     assert first.objective == "time" and first.collisions_found > 0 and first.cuts_added > 0
-    # the cuts came from the simulator: one resolution per cut added
-    assert len(looped.resolutions) == sum(it.cuts_added for it in looped.iterations)
+    # the cuts came from the simulator: one resolution per cut added, less those a wider
+    # cut replaced (fractional cuts merged, docs/model.md)
+    added = sum(it.cuts_added for it in looped.iterations)
+    assert len(looped.resolutions) == added - sum(it.cuts_replaced for it in looped.iterations)
     # the final optimisation is the energy one at the collision-free time optimum
     assert looped.objective == "energy"
     last_time = [it for it in looped.iterations if it.objective == "time"][-1]

@@ -619,6 +619,7 @@ def _loop(
                 new.append(cut)
                 replaced.update(dropped)
         new = [r for r in new if r not in replaced]  # merged within this iteration
+        widened = sum(1 for r in resolutions if r in replaced)
         # a simulator reports contact; a declared zone also demands the safety gap, so
         # near misses within it become cuts as well
         for res in _near_misses(graph, schedule, known):
@@ -634,11 +635,13 @@ def _loop(
                 outcome.solve.solve_seconds,
                 len(simulation.collisions),
                 len(new),
+                cuts_replaced=widened,
             )
         )
+        merged = f" ({widened} earlier cut(s) widened)" if widened else ""
         say(
             f"{objective} MILP: {outcome.status.value}, cycle {outcome.cycle_time:.3f} s, "
-            f"{len(simulation.collisions)} collision(s), {len(new)} new cut(s)"
+            f"{len(simulation.collisions)} collision(s), {len(new)} new cut(s){merged}"
         )
         if not simulation.collisions and not new:
             return finished(outcome, StopReason.COLLISION_FREE, resolutions)
