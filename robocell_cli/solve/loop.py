@@ -655,8 +655,9 @@ CONTACT_MARGIN = 0.02
 """Fraction of a movement's duration by which a fractional cut's window is widened on each
 side of the contact found (then clamped to [0, 1]): the contact interval a simulator
 reports is sampled (the physics simulator's every 0.02 s, widened by half a step), and
-the interpolation phase runs a movement up to 0.01 % faster than scheduled, so without a
-margin the next schedule could touch just outside the window and need another cut."""
+the interpolation phase runs a movement up to one 0.01 % speed step faster than scheduled
+(at most 0.1 % of its duration, at a 10 % limit), so without a margin the next schedule
+could touch just outside the window and need another cut."""
 
 WINDOW_STEP_INVERSE = 1e4
 """A fractional cut's window is rounded outwards to steps of 1 / this (1e-4 of a phase)."""
