@@ -185,12 +185,12 @@ def test_learn_cut_adds_merges_and_falls_back() -> None:
 
 
 class _ContactSimulator(ReplaySimulator):
-    """Replay, plus a contact rule: a and b touch while a is within [0.5, 0.8] of its
-    movement and b within [0.6, 0.9] of its own (sampled every 1 ms)."""
+    """Replay, plus a contact rule: a and b touch while a is within one of its parts of its
+    movement and b within the matching part of its own (boxes of fractions), sampled
+    every 1 ms; each stretch of contact is one collision."""
 
     name = "contact"
-    A_PART = (0.5, 0.8)
-    B_PART = (0.6, 0.9)
+    BOXES: tuple[tuple[tuple[float, float], tuple[float, float]], ...] = (((0.5, 0.8), (0.6, 0.9)),)
 
     def run(self, c: Cell, schedule: Schedule) -> SimulationResult:
         outcome = super().run(c, schedule)
@@ -202,12 +202,14 @@ class _ContactSimulator(ReplaySimulator):
             share = np.mod(times - sv.start, omega) / sv.movement
             return (share >= part[0]) & (share <= part[1])
 
-        touching = inside("a", self.A_PART) & inside("b", self.B_PART)
-        if not touching.any():
-            return outcome
-        hit = times[touching]
-        collision = Collision("a", "M", "b", "M", float(hit.min()), float(hit.max()))
-        return replace(outcome, collisions=(collision,))
+        collisions = []
+        for a_part, b_part in self.BOXES:
+            touching = inside("a", a_part) & inside("b", b_part)
+            edges = np.flatnonzero(np.diff(np.concatenate(([0], touching.astype(int), [0]))))
+            for first, after in zip(edges[::2], edges[1::2], strict=True):
+                t0, t1 = float(times[first]), float(times[after - 1])
+                collisions.append(Collision("a", "M", "b", "M", t0, t1))
+        return replace(outcome, collisions=tuple(collisions))
 
 
 def test_loop_learns_a_fractional_cut_and_ends_below_the_whole_phase_cycle(
@@ -243,3 +245,40 @@ def test_physics_path_position_is_a_function_of_the_fraction() -> None:
         slow.sample(shares * slow.duration_s).q, fast.sample(shares * fast.duration_s).q, atol=1e-9
     )
     assert slow.duration_s == pytest.approx(fast.duration_s * 100.0 / 23.0, rel=1e-12)
+
+
+class _TwoBoxes(_ContactSimulator):
+    BOXES = (((0.5, 0.6), (0.5, 0.6)), ((0.2, 0.35), (0.3, 0.5)))
+
+
+def test_loop_cuts_one_pair_several_times(solver: str) -> None:
+    """Two contact boxes of the same pair.  The first time optimum (a and b together,
+    fa = fb) touches in both: fa = fb in [0.5, 0.6] and in [0.3, 0.35], so the loop cuts the
+    pair twice, windows [0.48, 0.62] and [0.28, 0.37] on both sides (m = 0.02).  The first
+    needs |s_b - s_a| >= 4*0.14 + 0.1 = 0.66 s, the second 4*0.09 + 0.1 = 0.46 s, so
+    omega >= 4.66 s.  At s_b = s_a + 0.66 neither box touches (fb = fa - 0.165); at
+    s_b = s_a - 0.66 the second box does (fa in [0.2, 0.335], fb = fa + 0.165), and that
+    contact's windows meet the second cut's on both sides: it widens into a:M[0.18-0.37] x
+    b:M[0.28-0.52], which needs s_b - s_a >= 0.46 or <= -1.46 s, so again 4.66 s.  Either
+    way the loop ends collision-free at 4.66 s with two cuts of the pair (hand derivation;
+    which order the solver picks first decides only whether a cut is widened)."""
+    # the stub samples contact every 1 ms (2.5e-4 of a movement) and windows are rounded
+    # outwards to 1e-4: fractions within 1e-3, the cycle within 4 s * 2e-3
+    frac, secs = 1e-3, 8e-3
+    looped = run_loop(_tiny(), _TwoBoxes(), objective="time", solver=solver)
+    assert looped.stop_reason == "collision-free"
+    assert looped.cycle_time == pytest.approx(4.66, abs=secs)
+    assert looped.iterations[0].collisions_found == 2 and looped.iterations[0].cuts_added == 2
+    assert len(looped.resolutions) == 2
+    assert {r.pair() for r in looped.resolutions} == {looped.resolutions[0].pair()}
+    windows = sorted(r.first_window for r in looped.resolutions)
+    assert windows[1] == pytest.approx((0.48, 0.62), abs=frac)
+    assert windows[0] in (
+        pytest.approx((0.28, 0.37), abs=frac),
+        pytest.approx((0.18, 0.37), abs=frac),
+    )
+    added = sum(it.cuts_added for it in looped.iterations)
+    replaced = sum(it.cuts_replaced for it in looped.iterations)
+    assert len(looped.resolutions) == added - replaced
+    assert looped.schedule is not None
+    assert check_schedule(_tiny(), looped.schedule).ok
