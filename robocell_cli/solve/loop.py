@@ -13,7 +13,7 @@ shows it colliding.  ``cuts="all"`` adds every declared zone up front, for compa
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Collection, Iterable
 from dataclasses import replace
 from typing import Literal
 
@@ -614,7 +614,8 @@ def _loop(
                     f"{simulator.name} reported a collision with an unknown vertex: {exc}"
                 ) from None
             current = [r for r in (*resolutions, *new) if r not in replaced]
-            for cut, dropped in learn_cut(res, current):
+            fresh = {r for r in new if r not in replaced}
+            for cut, dropped in learn_cut(res, current, fresh):
                 known.add(cut)
                 new.append(cut)
                 replaced.update(dropped)
@@ -736,10 +737,12 @@ def _hull(a: Window, b: Window) -> Window:
 
 
 def learn_cut(
-    cut: Resolution, current: list[Resolution]
+    cut: Resolution, current: list[Resolution], fresh: Collection[Resolution] = ()
 ) -> list[tuple[Resolution, set[Resolution]]]:
     """How a new collision's cut joins the cuts ``current`` in the MILP: ``[(cut to add,
-    cuts it replaces)]``, empty when nothing new is learned.
+    cuts it replaces)]``, empty when nothing new is learned.  ``fresh``: the cuts of
+    ``current`` learned from the same simulation (a contact inside one of them is part of
+    what it already covers, not a contact the MILP failed to prevent).
 
     - a pair whose whole-phase cut is in the MILP learns nothing (the thesis's loop: the
       collision is unresolvable);
@@ -747,8 +750,8 @@ def learn_cut(
       replaces the pair's fractional cuts;
     - a fractional cut whose windows meet those of a cut of the same pair on both sides
       merges with it into one cut over the hull of their windows; if the hull is that cut
-      itself (the robots touched inside parts the cut already keeps apart) the pair falls
-      back to its whole-phase cut;
+      itself, nothing is learned where the cut is fresh, and otherwise (the robots touched
+      inside parts the cut already keeps apart) the pair falls back to its whole-phase cut;
     - otherwise it is another cut of the pair (several cuts per pair), up to
       :data:`MAX_CUTS_PER_PAIR`, beyond which the pair falls back to its whole-phase cut.
 
@@ -771,7 +774,7 @@ def learn_cut(
                 second_window=_hull(known.second_window, cut.second_window),
             )
             if merged == known:
-                return [(pair, set(same))]
+                return [] if old in fresh else [(pair, set(same))]
             return [(merged, {old})]
     if len(same) >= MAX_CUTS_PER_PAIR:
         return [(pair, set(same))]

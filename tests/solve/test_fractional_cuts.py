@@ -177,6 +177,8 @@ def test_learn_cut_adds_merges_and_falls_back() -> None:
     # inside a known cut (touching where it keeps the robots apart): the whole phases
     inside = _cut(g, (0.25, 0.3), (0.55, 0.6))
     assert learn_cut(inside, [first]) == [(first.pair(), {first})]
+    # ... unless the cut was learned from the same simulation: then it covers the contact
+    assert learn_cut(inside, [first], fresh={first}) == []
     # the whole-phase cut known: nothing new
     assert learn_cut(other, [first.pair()]) == []
     # too many cuts of one pair: the whole phases
