@@ -16,7 +16,10 @@ import numpy.typing as npt
 
 from robocell_cli.energy.laurent import FloatArray, as_float_array
 
-__all__ = ["SpeedDurationMap", "interpolate_energy"]
+__all__ = ["SPEED_STEP", "SpeedDurationMap", "interpolate_energy"]
+
+SPEED_STEP = 0.01
+"""Joint-speed limit resolution of the interpolation phase, % (as in Process Simulate)."""
 
 #: Relative slack (of the range) within which a value just outside a sampled range is clamped.
 _RANGE_RTOL = 1e-9
@@ -156,7 +159,7 @@ class SpeedDurationMap:
         v = 1.0 / np.interp(d, self._d, self._x)
         return float(v[0]) if np.ndim(duration) == 0 else v.reshape(np.shape(duration))
 
-    def speed_at_resolution(self, duration: float, step: float = 0.01) -> float:
+    def speed_at_resolution(self, duration: float, step: float = SPEED_STEP) -> float:
         """Speed limit (%) for ``duration`` rounded up to the next multiple of ``step``.
 
         Process Simulate accepts speed limits in steps of 0.01 %. Rounding the exact speed
@@ -176,9 +179,7 @@ class SpeedDurationMap:
         float
             The speed limit (%), with ``duration(result) <= duration``.
         """
-        step = float(step)
-        if not (math.isfinite(step) and step > 0.0):
-            raise ValueError(f"step must be a positive speed (%), got {step!r}")
+        step = _checked_step(step)
         exact = self.speed(float(duration))
         top = self.speed_range[1]
         digits = max(0, -math.floor(math.log10(step))) + 6
@@ -190,6 +191,33 @@ class SpeedDurationMap:
             if self.duration(candidate) <= duration:
                 return candidate
             k += 1
+
+    def duration_resolution(self, speed_pct: float, step: float = SPEED_STEP) -> float:
+        """How much shorter than requested a duration realised at ``speed_pct`` can be, s.
+
+        :meth:`speed_at_resolution` returns the first limit v on the ``step`` grid (or the
+        largest sampled speed) at or above the exact speed v* of the requested duration,
+        so ``v - step < v* <= v``; the duration falls with the speed, hence
+        ``0 <= d(v*) - d(v) <= d(v - step) - d(v)``, the value returned (with ``v - step``
+        clamped to the slowest sampled speed).  Where d is linear in 1/v with slope S
+        (s %), that is ``S step / (v (v - step))``.
+
+        Raises
+        ------
+        ValueError
+            If ``speed_pct`` is outside the sampled speed range or ``step`` is not positive.
+        """
+        step = _checked_step(step)
+        lo = self.speed_range[0]
+        return float(self.duration(max(float(speed_pct) - step, lo)) - self.duration(speed_pct))
+
+
+def _checked_step(step: float) -> float:
+    """A speed resolution (%), checked to be positive and finite."""
+    step = float(step)
+    if not (math.isfinite(step) and step > 0.0):
+        raise ValueError(f"step must be a positive speed (%), got {step!r}")
+    return step
 
 
 @overload

@@ -9,7 +9,8 @@ Every rule about *when* something happens in a cycle lives here, with one time t
   <robocell_cli.schedule.model.Schedule.phase_interval>`); :func:`robot_bars` splits them
   into the pieces a Gantt chart draws;
 - a vertex as a simulator runs it (its simulated movement, the W phase filling the rest):
-  :func:`as_run`;
+  :func:`as_run`; as a collision-zone check sees it (a movement the speed limit's
+  0.01 % quantisation shortened ends as scheduled): :func:`as_run_for_zones`;
 - the two events a link ties together: :func:`link_events` (eq. 3.35/3.36);
 - an interval folded into one cycle ``[0, omega)``: :func:`wrap`, :func:`wrap_point`;
 - whether two phases repeated every omega come closer than a gap (the MILP's disjunction
@@ -177,6 +178,28 @@ def as_run(sv: ScheduledVertex, duration: float) -> ScheduledVertex:
         post_wait=max(sv.end - sv.start - duration, 0.0),
         complementary_wait=0.0,
     )
+
+
+def as_run_for_zones(
+    sv: ScheduledVertex, duration: float, resolution: float, omega: float
+) -> ScheduledVertex:
+    """``sv`` as a collision-zone check sees it run with a ``duration`` s movement.
+
+    The interpolation phase realises a scheduled movement with a speed limit on a 0.01 %
+    grid, rounded up, so the run ends early by less than ``resolution`` s (the bound
+    :meth:`SpeedDurationMap.duration_resolution
+    <robocell_cli.energy.speed_map.SpeedDurationMap.duration_resolution>` derives at the
+    limit run; 0 for a fixed duration).  Everything else starts as scheduled, so that
+    shortening moves one boundary only: the start of the vertex's own W phase.  A zone the
+    MILP made touch exactly there would overlap by the rounding alone, so a movement
+    ending early by no more than ``resolution`` (plus :func:`time_tolerance`) ends as
+    scheduled here; a shorter or longer one is the run's (:func:`as_run`), so any overlap
+    longer than the rounding can cause is still found.  Energies use :func:`as_run`.
+    """
+    early = sv.movement - duration
+    if 0.0 < early <= resolution + time_tolerance(omega):
+        duration = sv.movement
+    return as_run(sv, duration)
 
 
 def _event(v: ScheduledVertex, which: str) -> float:

@@ -11,7 +11,10 @@ Process Simulate).
 - Collisions: whenever a schedule makes the two phases of a declared collision zone
   overlap in time, cyclically (the zones are the ground truth;
   :func:`robocell_cli.schedule.timeline.periodic_overlap`), and chose the zone's
-  alternatives (a zone naming a position or path applies only when it is chosen).
+  alternatives (a zone naming a position or path applies only when it is chosen).  The
+  phases are the run's, except that a movement ending early by no more than the 0.01 %
+  speed quantisation can cause ends as scheduled
+  (:func:`robocell_cli.schedule.timeline.as_run_for_zones`; docs/simulators.md).
 """
 
 from __future__ import annotations
@@ -22,10 +25,10 @@ from robocell_cli.cell.graph import build_graph
 from robocell_cli.cell.model import Cell, Path, Vertex
 from robocell_cli.energy.laurent import LaurentPolynomial
 from robocell_cli.energy.sources import speed_map
-from robocell_cli.energy.speed_map import interpolate_energy
+from robocell_cli.energy.speed_map import SPEED_STEP, interpolate_energy
 from robocell_cli.schedule import Schedule
 from robocell_cli.schedule.energy import VertexDraw, robot_energy, wait_energy
-from robocell_cli.schedule.timeline import as_run, periodic_overlap
+from robocell_cli.schedule.timeline import as_run, as_run_for_zones, periodic_overlap
 from robocell_cli.simulators.base import (
     Collision,
     Measurement,
@@ -45,6 +48,14 @@ class ReplaySimulator:
         return all(v.has_energy_data for _, _, _, v in cell.iter_vertices())
 
     def _duration(self, cell: Cell, vertex: Vertex | Path, speed: float) -> float:
+        """The replayed duration of a movement at ``speed`` %, s."""
+        return self._movement(cell, vertex, speed)[0]
+
+    def _movement(self, cell: Cell, vertex: Vertex | Path, speed: float) -> tuple[float, float]:
+        """The replayed duration of a movement at ``speed`` % and the most the 0.01 %
+        speed quantisation can have shortened it (:meth:`SpeedDurationMap.duration_resolution
+        <robocell_cli.energy.speed_map.SpeedDurationMap.duration_resolution>`; 0 for a
+        fixed duration), s."""
         if not vertex.measured:
             raise SimulatorError(
                 f"replay: vertex {_name(vertex)!r} carries no samples or movement bounds to "
@@ -52,14 +63,15 @@ class ReplaySimulator:
             )
         mapping = speed_map(cell, vertex)
         if mapping is None:
-            return cell.duration_bounds(vertex)[0]
+            return cell.duration_bounds(vertex)[0], 0.0
         lo, hi = mapping.speed_range
         if not lo - 1e-9 <= speed <= hi + 1e-9:
             raise SimulatorError(
                 f"replay: vertex {_name(vertex)!r} has data for speed limits "
                 f"{lo:g}-{hi:g} %, not {speed:g} %"
             )
-        return float(mapping.duration(min(max(speed, lo), hi)))
+        speed = min(max(speed, lo), hi)
+        return float(mapping.duration(speed)), mapping.duration_resolution(speed, SPEED_STEP)
 
     def _energy(self, vertex: Vertex | Path, duration: float) -> float | None:
         samples = [s for s in vertex.samples or [] if s.energy is not None]
@@ -130,7 +142,9 @@ class ReplaySimulator:
         omega = schedule.cycle_time
         vertices = []
         robots = {r.name: r for r in cell.robots}
-        run_robots = []  # the schedule as it runs: replayed movements, waits filling the rest
+        # the schedule as a zone check sees it run: replayed movements (held to the schedule
+        # where only the speed quantisation shortened them), waits filling the rest
+        run_robots = []
         robot_energies: list[float | None] = []
         for robot in schedule.robots:
             energies: list[float | None] = []
@@ -143,10 +157,10 @@ class ReplaySimulator:
                 except KeyError as exc:
                     raise SimulatorError(f"replay: {exc.args[0]}") from None
                 speed = sv.speed if sv.speed is not None else cell.speed_limits.max
-                duration = self._duration(cell, data, speed)
+                duration, resolution = self._movement(cell, data, speed)
                 energy = self._energy(data, duration)
                 ran = as_run(sv, duration)
-                run_vertices.append(ran)
+                run_vertices.append(as_run_for_zones(sv, duration, resolution, omega))
                 idle_power = None
                 if sv.idle_mode is not None and robot.name in robots:
                     position = None

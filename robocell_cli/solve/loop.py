@@ -27,6 +27,7 @@ from robocell_cli.cell.model import (
     WaitPower,
 )
 from robocell_cli.energy.sources import EnergyModel, EnergySource, speed_map
+from robocell_cli.energy.speed_map import SPEED_STEP
 from robocell_cli.milp.backends import DEFAULT_BACKEND, SolveOptions
 from robocell_cli.milp.result import SolveStatus
 from robocell_cli.schedule import Schedule
@@ -48,9 +49,6 @@ NEIGHBOUR_SPEED_FACTORS = (0.85, 1.15)
 
 MAX_REFINEMENTS = 6
 """Energy re-solves the refinement may add."""
-
-SPEED_STEP = 0.01
-"""Joint-speed limit resolution of the interpolation phase, % (as in Process Simulate)."""
 
 INITIAL_SPEEDS_FRACTIONS = (0.0, 0.25, 0.5, 0.75, 1.0)
 """The five initial limits, as fractions of the speed range (10, 32.5, 55, 77.5, 100 %)."""

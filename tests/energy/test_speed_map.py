@@ -110,3 +110,27 @@ def test_interpolate_energy() -> None:
         interpolate_energy([1.0, 1.0, 4.0], [10.0, 6.0, 7.0], 2.0)
     with pytest.raises(ValueError, match="differ in length"):
         interpolate_energy([1.0, 2.0], [10.0], 1.5)
+
+
+def test_duration_resolution_by_hand() -> None:
+    # d = 100/speed (as above): at 66.67 % the 0.01 % below it, 66.66 %, takes
+    # 100/66.66 - 100/66.67 = 2.2500e-4 s longer; at the slowest speed nothing is below it.
+    m = SpeedDurationMap([100.0, 50.0], [1.0, 2.0])
+    assert m.duration_resolution(66.67) == pytest.approx(100 / 66.66 - 100 / 66.67, rel=1e-9)
+    assert m.duration_resolution(66.67, step=1.0) == pytest.approx(100 / 65.67 - 100 / 66.67)
+    assert m.duration_resolution(50.0) == 0.0
+    assert m.duration_resolution(50.005) == pytest.approx(100 / 50 - 100 / 50.005, rel=1e-9)
+
+
+@settings(max_examples=100, deadline=None)
+@given(m=_speed_maps(), u=st.floats(0.0, 1.0), step=st.sampled_from([0.01, 0.1, 1.0]))
+def test_duration_resolution_bounds_the_rounding(
+    m: SpeedDurationMap, u: float, step: float
+) -> None:
+    """The bound the replay simulator's collision check relies on: a duration realised at
+    :meth:`speed_at_resolution` falls short of the requested one by no more than
+    :meth:`duration_resolution` at the rounded speed (up to 1e-12 s of round-off)."""
+    dmin, dmax = m.duration_range
+    d = dmin + u * (dmax - dmin)
+    rounded = m.speed_at_resolution(d, step=step)
+    assert 0.0 <= d - m.duration(rounded) <= m.duration_resolution(rounded, step) + 1e-12

@@ -13,6 +13,7 @@ from robocell_cli.cell.graph import GraphLink
 from robocell_cli.schedule import RobotSchedule, Schedule, ScheduledVertex
 from robocell_cli.schedule.timeline import (
     as_run,
+    as_run_for_zones,
     link_events,
     robot_bars,
     time_tolerance,
@@ -77,6 +78,29 @@ def test_as_run_fills_the_slot_with_the_w_phase() -> None:
     assert (ran.interval("M"), ran.interval("W")) == ((1.0, 3.0), (3.0, 6.0))
     over = as_run(sv, 6.0)
     assert over.interval("W") == (7.0, 7.0)
+
+
+@pytest.mark.parametrize(
+    ("duration", "resolution", "w_start"),
+    [
+        (2.9999, 2e-4, 4.0),  # 0.1 ms early, within the speed resolution: as scheduled
+        (2.9999, 5e-5, 3.9999),  # 0.1 ms early, more than the resolution explains
+        (2.0, 2e-4, 3.0),  # 1 s early: the run's
+        (3.0001, 2e-4, 4.0001),  # late: the run's (rounding never makes a movement longer)
+        (3.0, 0.0, 4.0),
+        # within the time tolerance (1e-6 of the 10 s cycle) beyond the resolution
+        (3.0 - 2e-4 - 5e-6, 2e-4, 4.0),
+        (3.0 - 2e-4 - 2e-5, 2e-4, 4.0 - 2e-4 - 2e-5),
+    ],
+)
+def test_as_run_for_zones_holds_what_rounding_moved(
+    duration: float, resolution: float, w_start: float
+) -> None:
+    """Scheduled: movement [1, 4], W [4, 6], cycle 10 s; the W phase a zone check sees."""
+    sv = _v("a", 1.0, 0.0, 3.0, 1.0)
+    held = as_run_for_zones(sv, duration, resolution, 10.0)
+    assert held.interval("W") == pytest.approx((w_start, 6.0), abs=1e-12)
+    assert held.interval("M") == pytest.approx((1.0, w_start), abs=1e-12)
 
 
 def test_robot_bars_cover_the_cycle() -> None:

@@ -5,11 +5,12 @@ from __future__ import annotations
 import pytest
 
 from robocell_cli.cell.load import load_cell
+from robocell_cli.schedule import RobotSchedule, Schedule, ScheduledVertex
 from robocell_cli.schedule.timeline import periodic_overlap
 from robocell_cli.simulators import available, create
 from robocell_cli.simulators.base import SimulatorError
 from robocell_cli.simulators.replay import ReplaySimulator
-from tests.conftest import example
+from tests.conftest import FIXTURES, example
 
 
 def test_measure_interpolates_samples() -> None:
@@ -111,3 +112,117 @@ def test_zones_are_checked_with_the_replayed_movement(
     else:
         (hit,) = run.collisions
         assert (hit.start, hit.end) == pytest.approx(expected, abs=1e-12)
+
+
+def _touching_schedule(r1v0_movement: float, r1v0_speed: float) -> Schedule:
+    """The rounding-touch cell at 2.1 s: R0 moves on [0, 1.5] s and waits in r0v2's W phase
+    [1.5, 2.1] s; r1v0 moves from 1.5 s for ``r1v0_movement`` s at ``r1v0_speed`` %, its W
+    phase filling the rest of its slot up to 2.1 s."""
+    r0 = [
+        ScheduledVertex("r0v0", 0.0, 0.0, 0.5, 0.0, 0.0, speed=100.0),
+        ScheduledVertex("r0v1", 0.5, 0.0, 0.5, 0.0, 0.0, speed=100.0),
+        ScheduledVertex("r0v2", 1.0, 0.0, 0.5, 0.0, 0.6, speed=100.0),
+    ]
+    r1v0 = ScheduledVertex(
+        "r1v0", 1.5, 0.0, r1v0_movement, 0.0, 0.6 - r1v0_movement, speed=r1v0_speed
+    )
+    return Schedule(
+        "rounding-touch",
+        2.1,
+        [
+            RobotSchedule("R0", "robot", 0.0, 0.0, r0),
+            RobotSchedule("R1", "robot", 0.0, 1.5, [r1v0]),
+        ],
+    )
+
+
+# r1v0's duration at v %: d(v) = 0.5 - S/100 + S/v with S = 0.25 s / (1/10 - 1/100) (its
+# bounds 0.5 s at 100 % and 0.75 s at 10 %, linear in 1/v); the 0.01 % quantisation can
+# shorten a scheduled duration by less than d(v - 0.01) - d(v) = S 0.01 / (v (v - 0.01)),
+# 5.9e-5 s at 21.74 % (derivation in docs/simulators.md).
+_S = 0.25 / (1 / 10 - 1 / 100)
+
+
+def _d(v: float) -> float:
+    return 0.5 - _S / 100 + _S / v
+
+
+@pytest.mark.parametrize(
+    ("movement", "speed", "expected"),
+    [
+        # 0.6 s is 21.739 %, rounded up to 21.74 %: the movement ends 5.1 us early, the
+        # rounding's; the W phases touch at 2.1 s as scheduled, no collision
+        (0.6, 21.74, None),
+        # a real overlap of 10 ms: r1v0 scheduled to end at 2.09 s (23.585 %, rounded up to
+        # 23.59 %) is in its W phase on [2.09, 2.1] s with r0v2; found, as scheduled
+        (0.59, 23.59, (2.09, 2.1)),
+        # 22 % is faster than rounding 0.6 s can make it (1.5 ms early, the bound is
+        # 5.7e-5 s): the early W phase [1.5 + d(22), 2.1] s is a collision
+        (0.6, 22.0, (1.5 + _d(22.0), 2.1)),
+    ],
+)
+def test_speed_rounding_is_no_collision_but_a_real_overlap_is(
+    movement: float, speed: float, expected: tuple[float, float] | None
+) -> None:
+    cell = load_cell(FIXTURES / "valid" / "rounding-touch.yaml")
+    run = ReplaySimulator().run(cell, _touching_schedule(movement, speed))
+    replayed = {v.name: v.duration for v in run.vertices}["r1v0"]
+    assert replayed == pytest.approx(_d(speed), abs=1e-12)
+    assert replayed < movement  # the movement ends early in every case
+    if expected is None:
+        assert run.collisions == ()
+    else:
+        (hit,) = run.collisions
+        assert {(hit.first, hit.first_phase), (hit.second, hit.second_phase)} == {
+            ("r0v2", "W"),
+            ("r1v0", "W"),
+        }
+        assert (hit.start, hit.end) == pytest.approx(expected, abs=1e-9)
+
+
+def test_speed_rounding_leaves_the_energy_as_run() -> None:
+    """The collision check holds a rounded movement's end to the schedule; the energy is
+    still the run's: r1v0 E(d) = 200/d + 50 d at the replayed d(21.74 %) and 100 W for the
+    0.6 s - d it waits (hand derivation; R0 and the initial wait as in test_loop.py)."""
+    cell = load_cell(FIXTURES / "valid" / "rounding-touch.yaml")
+    run = ReplaySimulator().run(cell, _touching_schedule(0.6, 21.74))
+    d = _d(21.74)
+    r1 = 200.0 / d + 50.0 * d + 100.0 * (0.6 - d) + 100.0 * 1.5
+    assert run.energy == pytest.approx(1275.0 + 60.0 + r1, rel=1e-12)
+
+
+@pytest.mark.slow
+def test_an_anytime_schedule_of_a_generated_cell_replays_collision_free() -> None:
+    """Repro 2: ``robocell generate --robots 5 --seed 3``, then ``robocell optimise CELL
+    --anytime --time-limit 90`` reported the collision R2-q1t1:W x R3-q1t4:M on
+    [0.33766, 0.33970] s of its best schedule (kept in tests/fixtures/schedules), a zone
+    the schedule makes touch at 0.33976 s.  The independent checker accepts the schedule
+    with every declared zone; its speed limits are the interpolation phase's; the replayed
+    movements end up to 2.26 ms early (12.66 % and 16.64 % are slow limits, where a 0.01 %
+    step is worth milliseconds), each within its derived bound: no collision."""
+    from dataclasses import replace
+
+    from robocell_cli.cell.graph import build_graph
+    from robocell_cli.energy.sources import speed_map
+    from robocell_cli.generator import GeneratorParameters, generate_cell
+    from robocell_cli.schedule.json_io import load_schedule
+    from robocell_cli.solve.checker import check_schedule
+    from robocell_cli.solve.loop import interpolate_speeds
+
+    cell = generate_cell(replace(GeneratorParameters(), robots=5), 3)
+    schedule = load_schedule(FIXTURES / "schedules" / "generated-R5-3-anytime.json")
+    report = check_schedule(cell, schedule, build_graph(cell).collision_zones)
+    assert report.ok, report.violations
+    assert interpolate_speeds(cell, schedule) == schedule
+    run = ReplaySimulator().run(cell, schedule)
+    assert run.collisions == ()
+    replayed = {v.name: v.duration for v in run.vertices}
+    early = []
+    for robot in schedule.robots:
+        for v in robot.vertices:
+            mapping = speed_map(cell, cell.find_vertex(v.name).movement_data(v.path))
+            assert mapping is not None and v.speed is not None
+            shortened = v.movement - replayed[v.name]
+            assert -1e-12 <= shortened <= mapping.duration_resolution(v.speed) + 1e-9
+            early.append(shortened)
+    assert 2.2e-3 < max(early) < 2.3e-3

@@ -8,10 +8,11 @@ import pytest
 
 from robocell_cli.cell.graph import build_graph
 from robocell_cli.cell.load import load_cell
+from robocell_cli.energy.sources import speed_map
 from robocell_cli.simulators.replay import ReplaySimulator
 from robocell_cli.solve.checker import check_schedule
 from robocell_cli.solve.loop import initial_speeds, run_loop
-from tests.conftest import EXAMPLE_CELLS, example
+from tests.conftest import EXAMPLE_CELLS, FIXTURES, example
 
 
 @pytest.mark.parametrize("path", EXAMPLE_CELLS, ids=lambda p: p.stem)
@@ -63,9 +64,41 @@ def test_interpolation_never_exceeds_scheduled_duration(solver: str) -> None:
     for robot in looped.schedule.robots:  # type: ignore[union-attr]
         for v in robot.vertices:
             assert sim[v.name] <= v.movement + 1e-9
-            # 0.01 % steps: within about a step's worth of duration of the scheduled value
-            assert v.movement - sim[v.name] < 0.01 * v.movement
+            # 0.01 % steps: short of the scheduled value by no more than the duration one
+            # step slower takes longer (SpeedDurationMap.duration_resolution), plus 1e-9 s
+            mapping = speed_map(cell, cell.find_vertex(v.name).movement_data(v.path))
+            bound = 0.0 if mapping is None else mapping.duration_resolution(v.speed or 100.0)
+            assert v.movement - sim[v.name] <= bound + 1e-9
+            assert bound < 1e-3 * v.movement
 
 
 def test_initial_speeds_are_the_thesis_five() -> None:
     assert initial_speeds(load_cell(example("body-welding"))) == [10, 32.5, 55, 77.5, 100]
+
+
+def test_a_zone_the_milp_makes_touch_survives_the_speed_rounding(solver: str) -> None:
+    """rounding-touch: at 2.1 s (the time optimum 2.0 s relaxed by 5 %) the energy MILP
+    gives r1v0 the whole window [1.5, 2.1] s (E = 200/d + 50 d falls on [0.5, 0.75] s), so
+    r1v0's W phase is the instant 2.1 s, touching the end of r0v2's W phase [1.5, 2.1] s
+    once the cut is known.  Hand derivation of the energy: R0 3 x E(0.5 s) = 1275 J and
+    0.6 s of waiting at 100 W = 60 J; R1 E(0.6 s) = 363.33 J and 1.5 s at 100 W = 150 J;
+    1848.33 J in all.  The speed limit of 0.6 s is 21.739 % (d = 0.4722 + 2.7778 s%/v from
+    the bounds at 100 % and 10 %), rounded up to 21.74 %: the replayed movement ends
+    5.1 us early, which is the rounding's, not a collision."""
+    cell = load_cell(FIXTURES / "valid" / "rounding-touch.yaml")
+    looped = run_loop(cell, ReplaySimulator(), relax=5.0, solver=solver)
+    assert looped.stop_reason == "collision-free" and not looped.collisions
+    assert looped.cycle_time == pytest.approx(2.1, abs=1e-6)
+    assert looped.energy.milp == pytest.approx(1275.0 + 60.0 + 200.0 / 0.6 + 30.0 + 150.0, rel=1e-6)
+    schedule = looped.schedule
+    assert schedule is not None and looped.simulation is not None
+    r0v2, r1v0 = schedule.vertex("r0v2"), schedule.vertex("r1v0")
+    # the situation of the bug: the two W phases touch, and the rounding is there
+    assert r0v2.end == pytest.approx(r1v0.start + r1v0.movement, abs=1e-6)
+    assert r1v0.movement == pytest.approx(0.6, abs=1e-6) and r1v0.speed == 21.74
+    slope = 0.25 / (1 / 10 - 1 / 100)  # s %, d = 0.5 - slope/100 + slope/v
+    replayed = {v.name: v.duration for v in looped.simulation.vertices}["r1v0"]
+    assert replayed == pytest.approx(0.5 - slope / 100 + slope / 21.74, abs=1e-12)
+    assert 5.0e-6 < r1v0.movement - replayed < 5.2e-6
+    report = check_schedule(cell, schedule, build_graph(cell).collision_zones)
+    assert report.ok, report.violations
