@@ -20,6 +20,7 @@ from robocell_cli import simulators
 from robocell_cli.cell.graph import DUMMY_SUFFIX, build_graph
 from robocell_cli.cell.load import load_cell
 from robocell_cli.cell.model import Cell
+from robocell_cli.energy.sources import speed_map
 from robocell_cli.physics.kinematics import BasePose, tcp_positions
 from robocell_cli.simulators.physics import PhysicsSimulator
 from robocell_cli.solve.checker import check_schedule
@@ -149,6 +150,28 @@ def test_final_schedule_has_no_contacts_in_a_fresh_simulation(solved: Solved) ->
     assert outcome.energy is not None and outcome.energy > 0.0
     # nothing runs over: the simulated cycle is the scheduled one
     assert outcome.cycle_time == pytest.approx(schedule.cycle_time, abs=1e-9)
+
+
+@pytest.mark.slow
+def test_loop_schedule_runs_within_the_speed_rounding(solved: Solved) -> None:
+    """The physics run of the final schedule ends each movement early by no more than the
+    0.01 % speed rounding can (SpeedDurationMap.duration_resolution of the profiles the
+    MILP planned with), and never late by more than 1e-9 s: the physics simulator sees the
+    replay's rounding situation (docs/physics.md, "Collisions and speed rounding")."""
+    schedule, graph = solved.looped.schedule, solved.looped.graph
+    assert schedule is not None and graph is not None
+    planned = graph.cell  # the cell the final MILP planned with (refined samples included)
+    outcome = PhysicsSimulator().run(planned, schedule)
+    ran = {v.name: v.duration for v in outcome.vertices}
+    for robot in schedule.robots:
+        for v in robot.vertices:
+            vertex = planned.find_vertex(v.name)
+            if not vertex.samples and not vertex.paths:
+                continue  # a replayed entity
+            mapping = speed_map(planned, vertex.movement_data(v.path))
+            assert mapping is not None and v.speed is not None
+            early = v.movement - ran[v.name]
+            assert -1e-9 <= early <= mapping.duration_resolution(v.speed) + 1e-9, v.name
 
 
 # -- done when (issue 15): no other way beats optimise's answer in simulation -------------
