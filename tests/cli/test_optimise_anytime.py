@@ -117,3 +117,19 @@ def test_ctrl_c_writes_the_best_schedule_so_far(tmp_path: Path) -> None:
         assert "stopped: interrupted" in err
     else:
         assert proc.returncode == 1, err
+
+
+def test_anytime_schedule_the_milp_made_touch_is_reported_collision_free() -> None:
+    """rounding-touch (tests/solve/test_loop.py has the hand derivation): the anytime
+    solve's best schedule at 2.1 s makes r0v2:W and r1v0:W touch, and the 0.01 % speed
+    rounding ends r1v0's movement 5.1 us early; the replay reports no collision (before
+    the fix: a collision on [2.099995, 2.1] s and exit 1), and the energy is the MILP's
+    1848.33 J."""
+    path = ROOT / "tests" / "fixtures" / "valid" / "rounding-touch.yaml"
+    args = ["optimise", str(path), "--relax", "5", "--anytime", "--time-limit", "20", "--json"]
+    result = runner.invoke(app, args)
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.stdout)
+    assert data["collisions"] == [] and data["check"]["ok"]
+    assert data["cycle_time"] == pytest.approx(2.1, abs=1e-6)
+    assert data["energy"]["milp"] == pytest.approx(1848.3333, rel=1e-6)
