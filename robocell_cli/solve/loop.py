@@ -175,8 +175,13 @@ def _near_misses(graph: CellGraph, schedule: Schedule, known: set[Resolution]) -
 def interpolate_speeds(cell: Cell, schedule: Schedule) -> Schedule:
     """Interpolation phase: each vertex's speed limit from its scheduled duration.
 
-    Rounded up to the next 0.01 %, so the simulated movement is never longer than the
-    scheduled one (the rest becomes waiting).  Returns the schedule with those speeds.
+    Rounded up to the next 0.01 % (:data:`SPEED_STEP`), so the simulated movement is never
+    longer than the scheduled one (the rest becomes waiting) and shorter by less than
+    :meth:`SpeedDurationMap.duration_resolution
+    <robocell_cli.energy.speed_map.SpeedDurationMap.duration_resolution>`, which the replay
+    simulator's zone check holds to the schedule
+    (:func:`robocell_cli.schedule.timeline.as_run_for_zones`).  Returns the schedule with
+    those speeds.
     """
     speeds: dict[str, float | None] = {}
     for robot in schedule.robots:
