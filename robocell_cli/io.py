@@ -3,8 +3,9 @@
 Reading: :func:`read_text` and :func:`read_json` turn every OS, decoding and JSON error
 into an :class:`~robocell_cli.errors.InputError` naming the file (and the line and column
 of malformed JSON); cell files, schedule JSON, estimator models and batch baselines are
-all read through them.  A file over ``max_bytes`` (:data:`DEFAULT_MAX_BYTES`) is refused
-before it is read.
+all read through them.  A file over the input limit (:data:`DEFAULT_MAX_BYTES` unless
+:func:`input_limit` or a ``max_bytes`` argument raises it) is refused before it is read, with
+an :class:`InputTooLargeError`.
 
 Writing:
 
@@ -32,14 +33,77 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-from robocell_cli.errors import EXIT_BAD_INPUT, InputError, Problem, RobocellError
+from robocell_cli.errors import EXIT_BAD_INPUT, InputError, OptionsError, Problem, RobocellError
 
 DEFAULT_MAX_BYTES = 16 * 1024 * 1024
 """Largest input file read by default, bytes (16 MiB: about 50 times the largest benchmark
 cell, a 30-robot, 1,200-vertex, 2,000-zone cell of about 0.5 MB)."""
 
+_max_bytes = DEFAULT_MAX_BYTES
 
-def read_text(path: str | Path, max_bytes: int = DEFAULT_MAX_BYTES) -> str:
+
+def current_input_limit() -> int:
+    """The input limit in force, bytes (:data:`DEFAULT_MAX_BYTES` unless changed)."""
+    return _max_bytes
+
+
+def set_input_limit(max_bytes: int) -> int:
+    """Make ``max_bytes`` the process's input limit (bytes); returns the previous one.
+
+    Raises
+    ------
+    OptionsError
+        If ``max_bytes`` is not a positive integer.
+    """
+    global _max_bytes
+    if isinstance(max_bytes, bool) or not isinstance(max_bytes, int) or max_bytes < 1:
+        raise OptionsError(
+            OptionsError.literal(
+                f"the input limit must be a positive number of bytes, not {max_bytes!r}"
+            )
+        )
+    previous, _max_bytes = _max_bytes, max_bytes
+    return previous
+
+
+@contextlib.contextmanager
+def input_limit(max_bytes: int) -> Iterator[None]:
+    """Read files of up to ``max_bytes`` bytes while inside (the previous limit after)."""
+    previous = set_input_limit(max_bytes)
+    try:
+        yield
+    finally:
+        set_input_limit(previous)
+
+
+class InputTooLargeError(InputError):
+    """An input file over the input limit (exit 2); ``limit_bytes`` is the limit."""
+
+    def __init__(self, file: str, limit_bytes: int, size_bytes: int | None) -> None:
+        self.limit_bytes = limit_bytes
+        what = f"file of {size_bytes:,} bytes is" if size_bytes is not None else "file"
+        super().__init__(
+            [
+                Problem(
+                    file,
+                    None,
+                    None,
+                    "",
+                    f"{what} larger than the input limit, {_size(limit_bytes)}",
+                )
+            ]
+        )
+
+
+def _size(n_bytes: int) -> str:
+    """``16 MiB (16,777,216 bytes)``, or ``1,000 bytes`` below one MiB."""
+    mib = n_bytes / 1024**2
+    if n_bytes < 1024**2:
+        return f"{n_bytes:,} bytes"
+    return f"{mib:g} MiB ({n_bytes:,} bytes)"
+
+
+def read_text(path: str | Path, max_bytes: int | None = None) -> str:
     """Read a UTF-8 text file, turning OS and decoding errors into an :class:`InputError`.
 
     Parameters
@@ -47,30 +111,27 @@ def read_text(path: str | Path, max_bytes: int = DEFAULT_MAX_BYTES) -> str:
     path
         The file.
     max_bytes
-        Largest size accepted, bytes; a larger file is refused before it is read (a pipe or
-        device is read up to one byte past the limit).
+        Largest size accepted, bytes (default: :func:`current_input_limit`); a larger file is
+        refused before it is read (a pipe or device is read up to one byte past the limit).
+
+    Raises
+    ------
+    InputTooLargeError
+        If the file is larger than the limit.
+    InputError
+        If it cannot be read or is not UTF-8 text.
     """
+    limit = current_input_limit() if max_bytes is None else max_bytes
     path = Path(path)
     file = str(path)
-    too_big = InputError(
-        [
-            Problem(
-                file,
-                None,
-                None,
-                "",
-                f"file larger than {max_bytes} bytes, the input limit (raise it with max_bytes)",
-            )
-        ]
-    )
     try:
         info = path.stat()
-        if stat.S_ISREG(info.st_mode) and info.st_size > max_bytes:
-            raise too_big
+        if stat.S_ISREG(info.st_mode) and info.st_size > limit:
+            raise InputTooLargeError(file, limit, info.st_size)
         with path.open("rb") as handle:
-            raw = handle.read(max_bytes + 1)
-        if len(raw) > max_bytes:
-            raise too_big
+            raw = handle.read(limit + 1)
+        if len(raw) > limit:
+            raise InputTooLargeError(file, limit, None)
     except FileNotFoundError:
         raise InputError([Problem(file, None, None, "", "no such file")]) from None
     except IsADirectoryError:
@@ -104,7 +165,7 @@ def parse_json(text: str, file: str, line_offset: int = 0) -> Any:
         raise InputError.at(file, f"malformed JSON: {exc}") from None
 
 
-def read_json(path: str | Path, max_bytes: int = DEFAULT_MAX_BYTES) -> Any:
+def read_json(path: str | Path, max_bytes: int | None = None) -> Any:
     """Read a JSON file (see :func:`read_text` and :func:`parse_json`)."""
     return parse_json(read_text(path, max_bytes), str(path))
 

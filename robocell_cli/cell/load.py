@@ -4,10 +4,10 @@ Every problem becomes one :class:`Problem` with the file, line and column, the p
 document (``robots[1].vertices[0].movement.max``), what is wrong and what is allowed.
 
 Limits (docs/reliability.md): a file larger than :data:`DEFAULT_MAX_BYTES` is refused before
-it is read (``max_bytes`` raises the limit); YAML aliases may add at most
-:data:`MAX_ALIAS_EXPANSION` nodes to the document and may not refer to themselves; nesting
-deeper than :data:`MAX_DEPTH` is refused; a mapping that repeats a key is refused with both
-lines named.
+it is read (``max_bytes`` or :func:`robocell_cli.io.input_limit` raises the limit); YAML
+aliases may add at most :data:`MAX_ALIAS_EXPANSION` nodes to the document and may not refer
+to themselves; nesting deeper than :data:`MAX_DEPTH` is refused; a mapping that repeats a key
+is refused with both lines named.
 """
 
 from __future__ import annotations
@@ -316,7 +316,7 @@ def _validated(data: Any, file: str, tree: yaml.Node | None) -> Cell:
         raise InputError([_problem(file, tree, loc, msg) for loc, msg in exc.problems]) from None
 
 
-def load_cell(path: str | Path, max_bytes: int = DEFAULT_MAX_BYTES) -> Cell:
+def load_cell(path: str | Path, max_bytes: int | None = None) -> Cell:
     """Read and validate a cell file.
 
     Parameters
@@ -324,7 +324,8 @@ def load_cell(path: str | Path, max_bytes: int = DEFAULT_MAX_BYTES) -> Cell:
     path
         The cell file (YAML).
     max_bytes
-        Largest file size accepted, bytes (:data:`DEFAULT_MAX_BYTES` by default).
+        Largest file size accepted, bytes (default: the input limit in force,
+        :data:`DEFAULT_MAX_BYTES` unless :func:`robocell_cli.io.input_limit` raised it).
 
     Raises
     ------

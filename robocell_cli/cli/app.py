@@ -21,6 +21,7 @@ from typer import _click  # the click typer runs on (typer vendors it)
 from typer.core import TyperGroup, TyperOption
 from typer.main import get_command_from_info, get_group_from_info
 
+from robocell_cli.cli.errors import INPUT_LIMIT_FLAG
 from robocell_cli.version import __version__
 
 
@@ -223,12 +224,30 @@ def _version(value: bool) -> None:
 
 @app.callback()
 def _root(
+    ctx: typer.Context,
     version: Annotated[
         bool,
         typer.Option("--version", callback=_version, is_eager=True, help="Show the version."),
     ] = False,
+    max_input_mib: Annotated[
+        float | None,
+        typer.Option(
+            INPUT_LIMIT_FLAG,
+            metavar="MIB",
+            help="Largest input file read (cells, schedules, models, baselines), MiB "
+            "(1 MiB = 1,048,576 bytes; default 16).  Give it before the command.",
+            show_default=False,
+        ),
+    ] = None,
 ) -> None:
     """robocell: time and energy optimisation of robotic cells (SI units: s, J, W)."""
+    if max_input_mib is not None:
+        from robocell_cli.io import input_limit
+
+        if not max_input_mib > 0 or max_input_mib == float("inf"):
+            raise typer.BadParameter("give a positive number of MiB", param_hint=INPUT_LIMIT_FLAG)
+
+        ctx.with_resource(input_limit(max(1, round(max_input_mib * 1024**2))))
 
 
 def main() -> None:

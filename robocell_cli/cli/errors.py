@@ -33,6 +33,7 @@ from robocell_cli.errors import (
     RobocellError,
     SimulatorError,
 )
+from robocell_cli.io import InputTooLargeError
 
 __all__ = [
     "EXIT_BAD_INPUT",
@@ -80,6 +81,9 @@ stderr = LazyConsole(stderr=True, highlight=False, soft_wrap=True, markup=False,
 _FLAGS = {"simulator_options": "--simulator-option"}
 """Options whose flag is not ``--`` plus the name with dashes."""
 
+INPUT_LIMIT_FLAG = "--max-input-mib"
+"""The global option that raises the input size limit (cli/app.py)."""
+
 NO_SOLUTION_ADVICE = "raise --time-limit or loosen --gap"
 """What to try when the solver found no schedule within its limits."""
 
@@ -101,6 +105,11 @@ def messages(exc: RobocellError, file: object | None = None) -> list[str]:
     where = f"{file}: " if file is not None else ""
     if isinstance(exc, OptionsError):
         return exc.render({name: flag(name) for name in exc.names}).splitlines()
+    if isinstance(exc, InputTooLargeError):
+        return [
+            f"{line}; raise it with `robocell {INPUT_LIMIT_FLAG} MIB COMMAND ...`"
+            for line in str(exc).splitlines()
+        ]
     if isinstance(exc, InputError):
         return str(exc).splitlines()
     if isinstance(exc, EnergyDataError):

@@ -38,6 +38,7 @@ from robocell_cli import api
 from robocell_cli.cell.load import InputError, Problem, cell_from_text, load_cell, read_text
 from robocell_cli.errors import BatchError as BatchError
 from robocell_cli.errors import OptionsError, RobocellError
+from robocell_cli.io import DEFAULT_MAX_BYTES, current_input_limit, set_input_limit
 from robocell_cli.milp.backends import DEFAULT_BACKEND, request_stop, stop_deferred
 from robocell_cli.milp.result import SolveStatus
 from robocell_cli.solve.options import OptimiseOptions
@@ -359,9 +360,10 @@ def _worker_terminated(signum: int, frame: object) -> None:
         raise KeyboardInterrupt
 
 
-def _worker_init() -> None:
+def _worker_init(max_input_bytes: int = DEFAULT_MAX_BYTES) -> None:
     """Initialise a pool worker: Ctrl-C is the parent's to handle (it stops the workers
-    with SIGTERM), SIGTERM unwinds the job."""
+    with SIGTERM), SIGTERM unwinds the job; the parent's input limit applies."""
+    set_input_limit(max_input_bytes)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, _worker_terminated)
 
@@ -380,7 +382,12 @@ def _pool_job(worker: Callable[[Job], Row], job: Job) -> Row:
 
 
 def _new_pool(workers: int) -> ProcessPoolExecutor:
-    return ProcessPoolExecutor(max_workers=workers, mp_context=_context(), initializer=_worker_init)
+    return ProcessPoolExecutor(
+        max_workers=workers,
+        mp_context=_context(),
+        initializer=_worker_init,
+        initargs=(current_input_limit(),),
+    )
 
 
 def _stop_pool(pool: ProcessPoolExecutor) -> None:

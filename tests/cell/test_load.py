@@ -168,7 +168,8 @@ def test_file_over_the_size_limit_is_refused_before_reading(tmp_path: Path) -> N
     big = tmp_path / "big.yaml"
     with big.open("wb") as handle:  # sparse: no 16 MiB written to disk
         handle.truncate(DEFAULT_MAX_BYTES + 1)
-    with pytest.raises(InputError, match=f"larger than {DEFAULT_MAX_BYTES} bytes"):
+    limit = f"larger than the input limit, 16 MiB \\({DEFAULT_MAX_BYTES:,} bytes\\)"
+    with pytest.raises(InputError, match=limit):
         load_cell(big)
     # the limit is a parameter: a small cell over a tiny limit is refused, under it accepted
     size = MINIMAL.stat().st_size
