@@ -17,11 +17,11 @@ Units: s, J, W, %.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
 from robocell_cli import simulators
-from robocell_cli.cell.graph import Resolution, build_graph
+from robocell_cli.cell.graph import CellGraph, Resolution, build_graph
 from robocell_cli.cell.model import Cell
 from robocell_cli.energy.sources import EnergyModel, EnergySource
 from robocell_cli.errors import NoScheduleError, OptionsError, SimulatorError
@@ -29,9 +29,14 @@ from robocell_cli.milp.backends import Interrupt
 from robocell_cli.schedule import Schedule
 from robocell_cli.solve.checker import CheckReport, check_schedule, resolutions_to_check
 from robocell_cli.solve.loop import complete_measurements, interpolate_speeds, run_loop
-from robocell_cli.solve.optimise import at_uniform_speed, fastest_at_cycle, optimise_time
+from robocell_cli.solve.optimise import (
+    InterruptedWithBest,
+    at_uniform_speed,
+    fastest_at_cycle,
+    optimise_time,
+)
 from robocell_cli.solve.options import OptimiseOptions, choose_energy_source
-from robocell_cli.solve.result import Result
+from robocell_cli.solve.result import Result, StopReason
 from robocell_cli.solve.simulator import SimulationResult, Simulator
 
 if TYPE_CHECKING:
@@ -111,22 +116,68 @@ def optimise(
     ------
     OptionsError, EnergyDataError, SimulatorError, EstimatorError, BackendError
         (all :class:`~robocell_cli.errors.RobocellError`) with messages saying what is wrong.
+    InterruptedWithBest
+        Ctrl-C or SIGTERM during a solve (a ``KeyboardInterrupt``); its ``best`` is the
+        best schedule so far (:func:`interrupted_result`), or ``None`` when there is none
+        that passes the checker against every declared zone.
     """
     options = options or OptimiseOptions()
     sim = simulator or make_simulator(cell, options.simulator, options.simulator_options)
-    return run_loop(
-        cell,
-        sim,
-        options.objective,
-        options.cycle,
-        options.relax,
-        options.cuts,
-        options.max_iterations,
-        options.solver,
-        options.solve_options,
-        progress,
-        resolutions,
-        energy_source=energy_source(options, cell, sim),
+    try:
+        return run_loop(
+            cell,
+            sim,
+            options.objective,
+            options.cycle,
+            options.relax,
+            options.cuts,
+            options.max_iterations,
+            options.solver,
+            options.solve_options,
+            progress,
+            resolutions,
+            energy_source=energy_source(options, cell, sim),
+        )
+    except InterruptedWithBest as stopped:
+        stopped.best = interrupted_result(stopped.best, stopped.graph)
+        raise
+
+
+def interrupted_result(best: Result | None, graph: CellGraph) -> Result | None:
+    """The best solution of an interrupted solve as a result, if it is a schedule of the
+    cell: ``None`` unless it passes the independent checker against every declared zone
+    and every resolution it lists (what ``robocell check`` verifies).
+
+    The result has stop reason ``interrupted``; it is not proven optimal (status
+    ``feasible``) and not simulated.  Its ``energy.milp`` is not stated: the objective of
+    an incumbent is not the linearised energy of its schedule (the MILP's epigraph
+    variables need not be tight before the solve ends).
+    """
+    if best is None or best.schedule is None:
+        return None
+    schedule = interpolate_speeds(graph.cell, best.schedule)
+    vertices = best.energy_model.vertices if best.energy_model is not None else None
+    report = check_schedule(
+        graph.cell,
+        schedule,
+        resolutions_to_check(graph, schedule),
+        graph=graph,
+        energy=vertices,
+    )
+    if not report.ok:
+        return None
+    return replace(
+        best,
+        schedule=schedule,
+        check=report,
+        energy=replace(best.energy, milp=None),
+        stop_reason=StopReason.INTERRUPTED,
+        graph=graph,
+        notes=(
+            *best.notes,
+            "interrupted: the best schedule so far of the interrupted solve, "
+            "not proven optimal and not simulated",
+        ),
     )
 
 
@@ -178,8 +229,6 @@ def optimise_anytime(
     EnergyDataError, SimulatorError, BackendError
         (all :class:`~robocell_cli.errors.RobocellError`).
     """
-    from dataclasses import replace
-
     from robocell_cli.solve.anytime import optimise_anytime as solve_anytime
 
     sim = simulator or make_simulator(cell)

@@ -173,7 +173,7 @@ def _by_sigterm(exc: BaseException | None) -> bool:
     return False
 
 
-def _interrupted(exc: BaseException) -> NoReturn:
+def exit_interrupted(exc: BaseException) -> NoReturn:
     """One line and exit 130 (Ctrl-C) or 143 (SIGTERM)."""
     from robocell_cli.milp.backends import stop_signal
 
@@ -189,12 +189,12 @@ def reported_errors(file: object | None = None) -> Iterator[None]:
     try:
         yield
     except KeyboardInterrupt as exc:
-        _interrupted(exc)
+        exit_interrupted(exc)
     except RobocellError as exc:
         from robocell_cli.milp.backends import stop_signal
 
         if stop_signal() is not None:
-            _interrupted(exc)
+            exit_interrupted(exc)
         fail("\n".join(messages(exc, file)), exc.exit_code)
     except Exception as exc:
         from robocell_cli.milp.backends import stop_signal
@@ -202,7 +202,7 @@ def reported_errors(file: object | None = None) -> Iterator[None]:
         # a signal can surface as another exception (an import interrupted midway
         # becomes an ImportError): once a stop was requested, report the stop
         if stop_signal() is not None and not isinstance(exc, typer.Exit):
-            _interrupted(exc)
+            exit_interrupted(exc)
         raise
 
 

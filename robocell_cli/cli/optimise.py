@@ -25,7 +25,7 @@ from robocell_cli.cli.common import (
     stderr,
     stdout,
 )
-from robocell_cli.cli.errors import NO_SOLUTION_ADVICE
+from robocell_cli.cli.errors import NO_SOLUTION_ADVICE, exit_interrupted
 from robocell_cli.milp.result import SolveStatus
 from robocell_cli.solve.options import OptimiseOptions
 
@@ -122,6 +122,16 @@ def optimise(
             help="Gantt chart to FILE (.png/.svg), with NAME.profiles and NAME.power beside it.",
         ),
     ] = None,
+    keep_interrupted: Annotated[
+        bool,
+        typer.Option(
+            "--keep-interrupted",
+            help="On Ctrl-C or SIGTERM during a solve, write the best schedule so far "
+            '(checked against every declared zone; "stopped": "interrupted" in the JSON) '
+            "and still exit 130 or 143.  Without it an interrupted run leaves its outputs "
+            "untouched.  --anytime always keeps its best schedule.",
+        ),
+    ] = False,
 ) -> None:
     """Find the energy-optimal (or time-optimal) collision-free schedule of a cell.
 
@@ -179,9 +189,23 @@ def optimise(
     def say(msg: str) -> None:
         stderr.print(f"[{model.name}] {msg}", markup=False)
 
+    stopped: KeyboardInterrupt | None = None
     with reported_errors(file=cell), warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        result = api.optimise(model, options, progress=say if progress else None)
+        try:
+            result = api.optimise(model, options, progress=say if progress else None)
+        except KeyboardInterrupt as exc:
+            best = getattr(exc, "best", None)
+            if not keep_interrupted:
+                raise
+            if best is None:
+                stderr.print(
+                    "stopped: interrupted before any schedule that passes the checker: "
+                    "nothing written",
+                    markup=False,
+                )
+                raise
+            stopped, result = exc, best
     _show_warnings(caught)
     if plot is not None and result.schedule is not None and result.graph is not None:
         write_plots(plot, result)
@@ -192,6 +216,14 @@ def optimise(
         echo_json(text)
     else:
         print_result(stdout.console, result)
+    if stopped is not None:
+        stderr.print(
+            "stopped: interrupted; the best schedule so far is reported "
+            "(checked, not proven optimal, not simulated)"
+            + (f" and written to {out}" if out is not None else ""),
+            markup=False,
+        )
+        exit_interrupted(stopped)
     problems = failure_lines(result)
     if problems:
         for line in problems:

@@ -1,12 +1,14 @@
 """Solving the two MILPs for a cell: time optimum, energy at a cycle time, diagnostics.
 
-Every schedule found passes through the independent checker before it is returned.
+Every schedule found passes through the independent checker before it is returned.  A solve
+stopped by Ctrl-C or SIGTERM raises :class:`InterruptedWithBest`, which carries the best
+solution found so far read back as a checked :class:`Result`.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import replace
 
 from robocell_cli.cell.graph import CellGraph, Resolution
@@ -16,7 +18,13 @@ from robocell_cli.energy.sources import (
     position_idle_options,
     waiting_powers,
 )
-from robocell_cli.milp.backends import DEFAULT_BACKEND, Backend, SolveOptions, get_backend
+from robocell_cli.milp.backends import (
+    DEFAULT_BACKEND,
+    Backend,
+    SolveInterrupted,
+    SolveOptions,
+    get_backend,
+)
 from robocell_cli.milp.build import BuiltModel, build_energy_milp, build_time_milp
 from robocell_cli.milp.extract import read_schedule
 from robocell_cli.milp.model import LinearModel, total
@@ -24,6 +32,47 @@ from robocell_cli.milp.result import SolveResult, SolveStatus
 from robocell_cli.schedule.energy import total_energy
 from robocell_cli.solve.checker import check_schedule
 from robocell_cli.solve.result import EnergyFigures, Result
+
+
+class InterruptedWithBest(SolveInterrupted):
+    """A solve of an optimisation stopped by Ctrl-C or SIGTERM (a ``KeyboardInterrupt``).
+
+    Attributes
+    ----------
+    result
+        The interrupted solve's :class:`SolveResult` (as :class:`SolveInterrupted`).
+    best
+        Its best solution so far as a :class:`Result`: the schedule read back and checked
+        against the resolutions that solve had (``None`` if it had no solution yet).
+        :func:`robocell_cli.optimise` checks it again against every declared zone.
+    graph
+        The graph solved.
+    """
+
+    def __init__(self, result: SolveResult, best: Result | None, graph: CellGraph) -> None:
+        super().__init__(result)
+        self.best = best
+        self.graph = graph
+
+
+def _solve(
+    backend: Backend,
+    model: LinearModel,
+    options: SolveOptions,
+    graph: CellGraph,
+    finish: Callable[[SolveResult], Result],
+) -> SolveResult:
+    """``backend.solve(model, options)``; on an interrupt, :class:`InterruptedWithBest` with
+    ``finish`` of the best solution so far."""
+    try:
+        return backend.solve(model, options)
+    except SolveInterrupted as exc:
+        if isinstance(exc, InterruptedWithBest):
+            raise
+        partial = exc.result
+        solved = len(partial.values) == len(model.variables)  # a solution of this model
+        best = finish(partial) if partial.status.has_solution and solved else None
+        raise InterruptedWithBest(partial, best, graph) from exc
 
 
 def _finish(
@@ -79,14 +128,18 @@ def optimise_time(
     built = build_time_milp(graph, resolutions)
     options = options or SolveOptions()
     backend = get_backend(solver)
-    result = backend.solve(built.model, options)
-    if fastest_movements and result.status == SolveStatus.OPTIMAL:
-        second = _fastest_at_optimum(built, result, backend, options)
-        if second is not None:
-            result = second
     if energy is None:
         energy = EnergyModel.try_measured(graph)
-    return _finish(built, graph, result, energy, resolutions, None)
+
+    def finish(result: SolveResult) -> Result:
+        return _finish(built, graph, result, energy, resolutions, None)
+
+    result = _solve(backend, built.model, options, graph, finish)
+    if fastest_movements and result.status == SolveStatus.OPTIMAL:
+        second = _fastest_at_optimum(built, result, backend, options, graph, finish)
+        if second is not None:
+            result = second
+    return finish(result)
 
 
 def _fastest_model(built: BuiltModel, tau_lb: float, tau_ub: float) -> LinearModel:
@@ -112,13 +165,20 @@ def _fastest_model(built: BuiltModel, tau_lb: float, tau_ub: float) -> LinearMod
 
 
 def _fastest_at_optimum(
-    built: BuiltModel, first: SolveResult, backend: Backend, options: SolveOptions
+    built: BuiltModel,
+    first: SolveResult,
+    backend: Backend,
+    options: SolveOptions,
+    graph: CellGraph,
+    finish: Callable[[SolveResult], Result],
 ) -> SolveResult | None:
-    """Re-solve with tau fixed at its optimum: shortest movements, then earliest starts."""
+    """Re-solve with tau fixed at its optimum: shortest movements, then earliest starts
+    (interrupted: ``finish`` of its best solution so far, at the optimal cycle time)."""
     assert built.frame.tau is not None
     spec = built.model.variables[built.frame.tau.index]
     tau_star = first.values[built.frame.tau.index]
-    second = backend.solve(_fastest_model(built, min(tau_star, spec.ub), spec.ub), options)
+    fastest = _fastest_model(built, min(tau_star, spec.ub), spec.ub)
+    second = _solve(backend, fastest, options, graph, finish)
     if not second.status.has_solution:
         return None
     # report the cycle-time objective and bound of the first solve, the second's values
@@ -158,9 +218,13 @@ def fastest_at_cycle(
         if key in binaries:
             k = binaries[key].index
             model.variables[k] = replace(model.variables[k], lb=value, ub=value)
-    result = get_backend(solver).solve(model, options or SolveOptions())
     energy = energy if energy is not None else EnergyModel.try_measured(graph)
-    outcome = _finish(built, graph, result, energy, resolutions, cycle_time)
+
+    def finish(result: SolveResult) -> Result:
+        return _finish(built, graph, result, energy, resolutions, cycle_time)
+
+    result = _solve(get_backend(solver), model, options or SolveOptions(), graph, finish)
+    outcome = finish(result)
     return replace(
         outcome, notes=(f"fastest schedule at {cycle_time:g} s, no energy optimisation",)
     )
@@ -202,8 +266,12 @@ def optimise_energy(
         position_idle_options(graph),
     )
     options = options or SolveOptions()
-    result = get_backend(solver).solve(built.model, options)
-    outcome = _finish(built, graph, result, energy, resolutions, cycle_time)
+
+    def finish(result: SolveResult) -> Result:
+        return _finish(built, graph, result, energy, resolutions, cycle_time)
+
+    result = _solve(get_backend(solver), built.model, options, graph, finish)
+    outcome = finish(result)
     if result.status == SolveStatus.INFEASIBLE:
         fastest = optimise_time(graph, resolutions, solver, options, energy=energy)
         if fastest.cycle_time is not None and fastest.status.has_solution:

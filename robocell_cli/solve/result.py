@@ -36,6 +36,10 @@ class StopReason(StrEnum):
     """Collisions were still found after the maximum number of iterations."""
     UNRESOLVABLE_COLLISION = "unresolvable collision"
     """A collision remains that no new collision resolution (cut) can avoid."""
+    INTERRUPTED = "interrupted"
+    """Stopped by Ctrl-C or SIGTERM during a solve: the best schedule so far, checked
+    against every declared zone, not proven optimal and not simulated
+    (:func:`robocell_cli.optimise`, ``robocell optimise --keep-interrupted``)."""
 
 
 @dataclass(frozen=True)

@@ -2,17 +2,25 @@
 
 from __future__ import annotations
 
+import math
 import os
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
-from robocell_cli.milp.backends import MathOptBackend, SolveOptions, register_backend
+from robocell_cli.milp.backends import (
+    MathOptBackend,
+    SolveHooks,
+    SolveInterrupted,
+    SolveOptions,
+    register_backend,
+)
 from robocell_cli.milp.model import LinearModel
 from robocell_cli.milp.result import SolveResult
 from robocell_cli.simulators.command import CommandSimulator
 from robocell_cli.studies.batch import Job, Row
-from tests.milp.hard import market_split
+from tests.milp.hard import market_split, with_market_split
 
 SLEEPY_SIMULATOR = """\
 import os, sys, time
@@ -35,9 +43,37 @@ class HardBackend(MathOptBackend):
         return super().solve(market_split(), options)
 
 
+class HardCellBackend(MathOptBackend):
+    """SCIP given the cell's MILP with a market split block added (slacks at 1 each): it
+    finds feasible schedules of the cell at once and never proves one optimal.
+
+    It writes ``incumbent`` into ``$ROBOCELL_TEST_DIR`` once the solve has a solution (so a
+    test interrupts a solve that has a best schedule so far, whatever the machine's load).
+    """
+
+    def solve(
+        self, model: LinearModel, options: SolveOptions, hooks: SolveHooks | None = None
+    ) -> SolveResult:
+        marker = Path(os.environ["ROBOCELL_TEST_DIR"], "incumbent")
+
+        def progress(objective: float, bound: float) -> None:
+            if math.isfinite(objective):
+                marker.write_text("yes")
+
+        n = len(model.variables)
+        try:
+            result = super().solve(
+                with_market_split(model), options, SolveHooks(on_progress=progress)
+            )
+        except SolveInterrupted as exc:  # the values of the model's own variables
+            raise SolveInterrupted(replace(exc.result, values=exc.result.values[:n])) from exc
+        return replace(result, values=result.values[:n])
+
+
 def run_cli(argv: list[str]) -> None:
-    """``robocell ARGV`` with the ``hard`` backend registered."""
+    """``robocell ARGV`` with the ``hard`` and ``hard-cell`` backends registered."""
     register_backend("hard", lambda: HardBackend("hard", "GSCIP"))
+    register_backend("hard-cell", lambda: HardCellBackend("hard-cell", "GSCIP"))
     from robocell_cli.cli.app import main
 
     sys.argv = ["robocell", *argv]
