@@ -20,6 +20,7 @@ from robocell_cli.cli.common import (
     UsageError,
     echo_json,
     handles_errors,
+    plural,
     stdout,
 )
 
@@ -112,8 +113,8 @@ def check(
             energy = f"; energy {report.energy:,.1f} J" if report.energy is not None else ""
             stdout.print(
                 f"{schedule}: feasible for {model.name!r} "
-                f"({report.checked_resolutions} collision resolutions and "
-                f"{checked_figures} stated figures checked{energy})",
+                f"({plural(report.checked_resolutions, 'collision resolution')} and "
+                f"{plural(checked_figures, 'stated figure')} checked{energy})",
                 markup=False,
             )
     if not report.ok:

@@ -34,6 +34,7 @@ __all__ = [
     "is_interactive",
     "parse_key_values",
     "plot_option_check",
+    "plural",
     "reported_errors",
     "require_robot_models",
     "stderr",
@@ -58,6 +59,12 @@ stdout = LazyConsole(
     width=None if sys.stdout.isatty() else 140,
 )
 """The console for results (tables, reports); rich is imported when it first prints."""
+
+
+def plural(n: int, word: str, many: str | None = None) -> str:
+    """``n`` and ``word`` in the right number: ``1 vertex``, ``2 vertices`` (``many``), or
+    ``word`` + ``s``."""
+    return f"{n} {word if n == 1 else (many or word + 's')}"
 
 
 def echo_line(text: str) -> None:

@@ -7,7 +7,7 @@ from typing import TYPE_CHECKING, Annotated
 
 import typer
 
-from robocell_cli.cli.common import echo_line, handles_errors
+from robocell_cli.cli.common import echo_line, handles_errors, plural
 
 if TYPE_CHECKING:
     from robocell_cli.cell.model import Cell
@@ -21,9 +21,6 @@ def summary(path: Path, cell: Cell) -> str:
     entities = [r for r in cell.robots if r.kind == "entity"]
     vertices = sum(len(r.vertices) for r in cell.robots)
     unmeasured = cell.unmeasured_vertices()
-
-    def plural(n: int, word: str, many: str | None = None) -> str:
-        return f"{n} {word if n == 1 else (many or word + 's')}"
 
     parts = [
         f"{path}: valid cell {cell.name!r}:",
