@@ -76,6 +76,10 @@ def input_limit(max_bytes: int) -> Iterator[None]:
         set_input_limit(previous)
 
 
+INPUT_LIMIT_PHRASE = "larger than the input limit"
+"""What every :class:`InputTooLargeError` message says (a batch row carries only the text)."""
+
+
 class InputTooLargeError(InputError):
     """An input file over the input limit (exit 2); ``limit_bytes`` is the limit."""
 
@@ -89,7 +93,7 @@ class InputTooLargeError(InputError):
                     None,
                     None,
                     "",
-                    f"{what} larger than the input limit, {_size(limit_bytes)}",
+                    f"{what} {INPUT_LIMIT_PHRASE}, {_size(limit_bytes)}",
                 )
             ]
         )

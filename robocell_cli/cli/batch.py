@@ -23,6 +23,7 @@ from robocell_cli.cli.common import (
     stderr,
     stdout,
 )
+from robocell_cli.cli.errors import with_input_limit_advice
 from robocell_cli.cli.optimise import DEFAULTS
 
 if TYPE_CHECKING:
@@ -221,6 +222,7 @@ def batch(
     failures = [row for row in rows if failed(row)]
     for row in failures:
         for line in str(row["error"] or row["status"]).splitlines():
+            line = with_input_limit_advice(line)
             stderr.print(f"error: {row['cell']} [{row['job']}]: {line}", markup=False)
     regressions = compare(rows, baseline, tolerance_pct) if baseline is not None else []
     for message in regressions:

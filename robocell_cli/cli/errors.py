@@ -33,7 +33,7 @@ from robocell_cli.errors import (
     RobocellError,
     SimulatorError,
 )
-from robocell_cli.io import InputTooLargeError
+from robocell_cli.io import INPUT_LIMIT_PHRASE, InputTooLargeError
 
 __all__ = [
     "EXIT_BAD_INPUT",
@@ -100,16 +100,20 @@ def flag(name: str) -> str:
     return _FLAGS.get(name, "--" + name.replace("_", "-"))
 
 
+def with_input_limit_advice(line: str) -> str:
+    """``line`` with the option that raises the input limit, if it reports that limit."""
+    if INPUT_LIMIT_PHRASE not in line:
+        return line
+    return f"{line}; raise it with `robocell {INPUT_LIMIT_FLAG} MIB COMMAND ...`"
+
+
 def messages(exc: RobocellError, file: object | None = None) -> list[str]:
     """The lines reporting ``exc``; ``file`` (the input being worked on) names it."""
     where = f"{file}: " if file is not None else ""
     if isinstance(exc, OptionsError):
         return exc.render({name: flag(name) for name in exc.names}).splitlines()
     if isinstance(exc, InputTooLargeError):
-        return [
-            f"{line}; raise it with `robocell {INPUT_LIMIT_FLAG} MIB COMMAND ...`"
-            for line in str(exc).splitlines()
-        ]
+        return [with_input_limit_advice(line) for line in str(exc).splitlines()]
     if isinstance(exc, InputError):
         return str(exc).splitlines()
     if isinstance(exc, EnergyDataError):

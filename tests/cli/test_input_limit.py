@@ -81,6 +81,11 @@ def test_batch_workers_read_with_the_parents_limit(tmp_path: Path) -> None:
     rows = [json.loads(line) for line in out.read_text().splitlines()]
     assert [r["status"] for r in rows] == ["error", "error"]
     assert all("larger than the input limit, 1,024 bytes" in r["error"] for r in rows)
+    # the rows are data (no flag in them); the CLI's error lines add the option
+    assert all("--max-input-mib" not in r["error"] for r in rows)
+    advice = "; raise it with `robocell --max-input-mib MIB COMMAND ...`"
+    errors = [line for line in result.stderr.splitlines() if line.startswith("error: ")]
+    assert len(errors) == 2 and all(line.endswith(advice) for line in errors)
 
 
 def test_library_message_names_no_flag(tmp_path: Path) -> None:
