@@ -16,9 +16,9 @@ from dataclasses import replace
 
 from robocell_cli.cell.graph import CellGraph, Resolution, build_graph
 from robocell_cli.cell.model import Cell
-from robocell_cli.milp.backends import DEFAULT_BACKEND, SolveOptions
+from robocell_cli.milp.backends import DEFAULT_BACKEND, SolveInterrupted, SolveOptions
 from robocell_cli.milp.result import SolveStatus
-from robocell_cli.solve.optimise import optimise_time
+from robocell_cli.solve.optimise import InterruptedWithBest, optimise_time
 
 DEFAULT_BUDGET_S = 30.0
 """Wall-clock budget of the filter, s; past it the set found so far is returned as is."""
@@ -114,13 +114,17 @@ def conflicting_constraints(
         limit = left if options.time_limit is None else min(options.time_limit, left)
         zones = [key for kind, key in kept if kind == "zone"]
         assert all(isinstance(z, Resolution) for z in zones)
-        result = optimise_time(
-            build_graph(_variant(cell, kept)),
-            zones,  # type: ignore[arg-type]
-            solver,
-            replace(options, time_limit=limit),
-            fastest_movements=False,
-        )
+        try:
+            result = optimise_time(
+                build_graph(_variant(cell, kept)),
+                zones,  # type: ignore[arg-type]
+                solver,
+                replace(options, time_limit=limit),
+                fastest_movements=False,
+            )
+        except InterruptedWithBest as stopped:
+            # a schedule of a variant (constraints dropped) is no schedule of the cell
+            raise SolveInterrupted(stopped.result) from stopped
         return result.status == SolveStatus.INFEASIBLE
 
     if not infeasible(candidates) or infeasible([]):
