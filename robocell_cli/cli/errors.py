@@ -33,6 +33,7 @@ from robocell_cli.errors import (
     RobocellError,
     SimulatorError,
 )
+from robocell_cli.io import INPUT_LIMIT_PHRASE, InputTooLargeError
 
 __all__ = [
     "EXIT_BAD_INPUT",
@@ -80,6 +81,9 @@ stderr = LazyConsole(stderr=True, highlight=False, soft_wrap=True, markup=False,
 _FLAGS = {"simulator_options": "--simulator-option"}
 """Options whose flag is not ``--`` plus the name with dashes."""
 
+INPUT_LIMIT_FLAG = "--max-input-mib"
+"""The global option that raises the input size limit (cli/app.py)."""
+
 NO_SOLUTION_ADVICE = "raise --time-limit or loosen --gap"
 """What to try when the solver found no schedule within its limits."""
 
@@ -96,11 +100,20 @@ def flag(name: str) -> str:
     return _FLAGS.get(name, "--" + name.replace("_", "-"))
 
 
+def with_input_limit_advice(line: str) -> str:
+    """``line`` with the option that raises the input limit, if it reports that limit."""
+    if INPUT_LIMIT_PHRASE not in line:
+        return line
+    return f"{line}; raise it with `robocell {INPUT_LIMIT_FLAG} MIB COMMAND ...`"
+
+
 def messages(exc: RobocellError, file: object | None = None) -> list[str]:
     """The lines reporting ``exc``; ``file`` (the input being worked on) names it."""
     where = f"{file}: " if file is not None else ""
     if isinstance(exc, OptionsError):
         return exc.render({name: flag(name) for name in exc.names}).splitlines()
+    if isinstance(exc, InputTooLargeError):
+        return [with_input_limit_advice(line) for line in str(exc).splitlines()]
     if isinstance(exc, InputError):
         return str(exc).splitlines()
     if isinstance(exc, EnergyDataError):
@@ -164,7 +177,7 @@ def _by_sigterm(exc: BaseException | None) -> bool:
     return False
 
 
-def _interrupted(exc: BaseException) -> NoReturn:
+def exit_interrupted(exc: BaseException) -> NoReturn:
     """One line and exit 130 (Ctrl-C) or 143 (SIGTERM)."""
     from robocell_cli.milp.backends import stop_signal
 
@@ -180,12 +193,12 @@ def reported_errors(file: object | None = None) -> Iterator[None]:
     try:
         yield
     except KeyboardInterrupt as exc:
-        _interrupted(exc)
+        exit_interrupted(exc)
     except RobocellError as exc:
         from robocell_cli.milp.backends import stop_signal
 
         if stop_signal() is not None:
-            _interrupted(exc)
+            exit_interrupted(exc)
         fail("\n".join(messages(exc, file)), exc.exit_code)
     except Exception as exc:
         from robocell_cli.milp.backends import stop_signal
@@ -193,7 +206,7 @@ def reported_errors(file: object | None = None) -> Iterator[None]:
         # a signal can surface as another exception (an import interrupted midway
         # becomes an ImportError): once a stop was requested, report the stop
         if stop_signal() is not None and not isinstance(exc, typer.Exit):
-            _interrupted(exc)
+            exit_interrupted(exc)
         raise
 
 
