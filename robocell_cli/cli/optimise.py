@@ -354,9 +354,17 @@ def run_anytime_command(
     elif outcome.check is not None and not outcome.check.ok:
         problems += [f"checker: {v}" for v in outcome.check.violations]
     elif simulation is not None and simulation.collisions:
+        shown = ", ".join(
+            f"{c.first}:{c.first_phase} x {c.second}:{c.second_phase} on "
+            f"[{c.start:.6g}, {c.end:.6g}] s"
+            for c in simulation.collisions[:3]
+        )
+        more = len(simulation.collisions) - 3
         problems.append(
-            f"the simulator found {len(simulation.collisions)} collision(s) outside the "
-            "declared zones; run without --anytime to resolve them lazily"
+            f"the simulator found {len(simulation.collisions)} collision(s) in the schedule, "
+            f"which respects every declared zone: {shown}"
+            + (f" and {more} more" if more > 0 else "")
+            + "; run without --anytime to resolve them with the simulation loop"
         )
     if problems:
         for line in problems:

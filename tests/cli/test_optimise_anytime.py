@@ -133,3 +133,28 @@ def test_anytime_schedule_the_milp_made_touch_is_reported_collision_free() -> No
     assert data["collisions"] == [] and data["check"]["ok"]
     assert data["cycle_time"] == pytest.approx(2.1, abs=1e-6)
     assert data["energy"]["milp"] == pytest.approx(1848.3333, rel=1e-6)
+
+
+def test_anytime_names_the_collisions_the_simulator_found(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A simulator that finds a collision the declared zones do not describe (a stand-in
+    wrapping replay): exit 1 and the message names the pair of phases and its interval,
+    without claiming where it lies relative to the zones it cannot know."""
+    from dataclasses import replace
+
+    from robocell_cli.simulators import base
+    from robocell_cli.simulators.replay import ReplaySimulator
+    from robocell_cli.solve.simulator import Collision
+
+    class Colliding(ReplaySimulator):
+        def run(self, cell, schedule):  # type: ignore[no-untyped-def]
+            outcome = super().run(cell, schedule)
+            hit = Collision("r0v0", "M", "r1v0", "M", 0.25, 0.375)
+            return replace(outcome, collisions=(hit,))
+
+    monkeypatch.setitem(base._REGISTRY, "replay", lambda options: Colliding())
+    path = ROOT / "tests" / "fixtures" / "valid" / "rounding-touch.yaml"
+    args = ["optimise", str(path), "--relax", "5", "--anytime", "--time-limit", "20", "-q"]
+    result = runner.invoke(app, args)
+    assert result.exit_code == 1, result.output
+    assert "the simulator found 1 collision(s)" in result.stderr
+    assert "r0v0:M x r1v0:M on [0.25, 0.375] s" in result.stderr
