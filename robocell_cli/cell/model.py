@@ -27,6 +27,8 @@ from pydantic import (
     model_validator,
 )
 
+from robocell_cli.physics.robot_parameters import PRESET_NAMES, PresetName, RobotParameters
+
 Phase = Literal["N", "M", "W"]
 """Operation phase of a vertex: N prior wait, M movement, W post-wait and complementary wait."""
 
@@ -401,11 +403,19 @@ class BasePose(StrictModel):
 
 
 class RobotModelRef(StrictModel):
-    """Physical robot model for the physics simulator: a preset or inline parameters."""
+    """Physical robot model for the physics simulator: a preset or inline parameters.
 
-    preset: str | None = Field(default=None, description="Preset id, e.g. kr210-r2700.")
-    parameters: dict[str, Any] | None = Field(
-        default=None, description="Inline robot parameters (see docs/physics.md)."
+    Both are validated here, at load time, field by field (an error names the exact field
+    of the file); the physics numerics are not imported for that.
+    """
+
+    preset: PresetName | None = Field(
+        default=None, description=f"Preset id: {', '.join(PRESET_NAMES)}."
+    )
+    parameters: RobotParameters | None = Field(
+        default=None,
+        description="Inline robot parameters: a preset with fields replaced, or a complete "
+        "spec (see docs/physics.md).",
     )
     payload: Annotated[float, Field(ge=0)] = Field(
         default=0.0, description="Payload carried at the flange, kg."
@@ -415,14 +425,6 @@ class RobotModelRef(StrictModel):
     def _one_source(self) -> RobotModelRef:
         if (self.preset is None) == (self.parameters is None):
             raise ValueError("give exactly one of preset or parameters")
-        # validated here, at load time, not when a simulator first builds the model; the
-        # physics models (numpy) are imported only for cells that have robot models
-        from robocell_cli.physics.robots import preset_spec, robot_model_from_dict
-
-        if self.preset is not None:
-            preset_spec(self.preset)
-        else:
-            robot_model_from_dict(self.parameters or {})
         return self
 
 

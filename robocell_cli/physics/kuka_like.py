@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import replace
+from dataclasses import fields, replace
 
 import numpy as np
 
@@ -26,6 +26,7 @@ from robocell_cli.physics.model import (
     Six,
     Vector3,
 )
+from robocell_cli.physics.robot_parameters import parse_parameters
 
 _JOINT_AXES: tuple[Vector3, ...] = (
     (0.0, 0.0, -1.0),
@@ -35,7 +36,7 @@ _JOINT_AXES: tuple[Vector3, ...] = (
     (0.0, 1.0, 0.0),
     (-1.0, 0.0, 0.0),
 )
-_JOINT_NAMES = ("A1", "A2", "A3", "A4", "A5", "A6")
+_JOINT_NAMES = tuple(f"A{k}" for k in range(1, N_JOINTS + 1))
 
 
 def _rod_inertia(mass: float, length: float, radius: float) -> Inertia6:
@@ -241,80 +242,21 @@ def _counterbalance_coefficients(model: RobotModel, fraction: float) -> tuple[fl
 
 
 # ---------------------------------------------------------------------------------------
-# validation and dict input
+# validation
 # ---------------------------------------------------------------------------------------
 
 
 def validate_spec(spec: KukaLikeSpec) -> None:
-    """Check a compact spec; raise ``ValueError`` naming the first bad field.
+    """Check a compact spec against the rules of its fields (one place for them:
+    :class:`~robocell_cli.physics.robot_parameters.RobotParameters`).
 
     Raises
     ------
     ValueError
-        On a non-positive length/mass/limit/drive value, lower >= upper limit, mass
-        fractions not summing to 1, or a share outside [0, 1].
+        One line naming every bad field: a non-positive length, mass, limit or drive
+        value, lower >= upper limit, mass fractions not summing to 1, a share outside
+        [0, 1], a wrongly sized tuple.
     """
-    where = f"robot {spec.name!r}"
-    if not spec.name:
-        raise ValueError("robot model: 'name' must be a non-empty string")
-    for name in ("base_height_m", "upper_arm_m", "forearm_m", "total_mass_kg"):
-        if not getattr(spec, name) > 0.0:
-            raise ValueError(f"{where}: {name} must be > 0, got {getattr(spec, name)}")
-    non_negative_scalars = (
-        "shoulder_offset_m",
-        "wrist_m",
-        "payload_kg",
-        "standby_power_w",
-        "inverter_loss_v",
-        "brake_power_w",
-        "brake_min_idle_s",
-        "bus_off_power_w",
-        "bus_off_min_idle_s",
-        "payload_gyration_radius_m",
+    parse_parameters(
+        {f.name: getattr(spec, f.name) for f in fields(KukaLikeSpec)}, f"robot {spec.name!r}"
     )
-    for name in non_negative_scalars:
-        if getattr(spec, name) < 0.0:
-            raise ValueError(f"{where}: {name} must be >= 0, got {getattr(spec, name)}")
-    for name in ("regeneration_efficiency", "counterbalance_fraction"):
-        value = getattr(spec, name)
-        if not 0.0 <= value <= 1.0:
-            raise ValueError(f"{where}: {name} must be within [0, 1], got {value}")
-    if not 0.0 < spec.supply_efficiency <= 1.0:
-        raise ValueError(f"{where}: supply_efficiency must be within (0, 1]")
-    if not spec.link_radius_scale > 0.0:
-        raise ValueError(f"{where}: link_radius_scale must be > 0")
-    if spec.tool_radius_m < 0.0:
-        raise ValueError(f"{where}: tool_radius_m must be >= 0")
-    fractions = spec.link_mass_fractions
-    if len(fractions) != 7 or any(f < 0.0 for f in fractions):
-        raise ValueError(f"{where}: link_mass_fractions needs 7 non-negative shares")
-    if abs(sum(fractions) - 1.0) > 1e-6:
-        raise ValueError(f"{where}: link_mass_fractions must sum to 1, got {sum(fractions):.6f}")
-    for i, (lo, hi) in enumerate(spec.position_limits_deg):
-        if not lo < hi:
-            raise ValueError(
-                f"{where}: position_limits_deg of A{i + 1} must have lower < upper, "
-                f"got ({lo}, {hi})"
-            )
-    positive = (
-        "max_speed_deg_s",
-        "max_acceleration_deg_s2",
-        "max_jerk_deg_s3",
-        "gear_ratio",
-        "torque_constant_nm_per_a",
-    )
-    for name in positive:
-        for i, value in enumerate(getattr(spec, name)):
-            if not value > 0.0:
-                raise ValueError(f"{where}: {name} of A{i + 1} must be > 0, got {value}")
-    non_negative = (
-        "winding_resistance_ohm",
-        "rotor_inertia_kg_m2",
-        "viscous_friction_nm_s_per_rad",
-        "coulomb_friction_nm",
-        "iron_loss_at_top_speed_w",
-    )
-    for name in non_negative:
-        for i, value in enumerate(getattr(spec, name)):
-            if value < 0.0:
-                raise ValueError(f"{where}: {name} of A{i + 1} must be >= 0, got {value}")

@@ -7,8 +7,8 @@ controller's standby power, losses and idle modes, and the collision capsules.  
 :class:`KukaLikeSpec` is the compact description (a handful of lengths, a total mass,
 per-joint limits and drive values) that
 :func:`~robocell_cli.physics.kuka_like.build_kuka_like_robot` turns into a model.  This
-module holds types only (no dependencies on the rest of ``physics``), so every other
-module can import it.
+module holds types only (its one physics import is the joint count of
+:mod:`~robocell_cli.physics.robot_parameters`), so every other module can import it.
 
 Conventions (KUKA-like, see ``docs/physics.md``)
 ------------------------------------------------
@@ -28,11 +28,12 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from robocell_cli.physics.robot_parameters import N_JOINTS
+
 Vector3 = tuple[float, float, float]
 Six = tuple[float, float, float, float, float, float]
 Inertia6 = tuple[float, float, float, float, float, float]
 
-N_JOINTS = 6
 STANDARD_GRAVITY_M_S2 = 9.80665
 
 BRAKES = "brakes"

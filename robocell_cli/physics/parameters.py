@@ -1,71 +1,28 @@
 """Robot models from plain data: a cell file's inline parameters (optionally on top of a
-preset) or a preset name, validated field by field with messages naming the field.
+preset) or a preset name.
+
+The rules of the fields are declared once, in
+:class:`~robocell_cli.physics.robot_parameters.RobotParameters`; this module only turns
+validated parameters into a :class:`~robocell_cli.physics.model.RobotModel`.
 """
 
 from __future__ import annotations
 
-import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import MISSING, fields, replace
 from typing import Any
 
 from robocell_cli.physics.kuka_like import build_kuka_like_robot
-from robocell_cli.physics.model import N_JOINTS, KukaLikeSpec, RobotModel
+from robocell_cli.physics.model import KukaLikeSpec, RobotModel
 from robocell_cli.physics.presets import preset, preset_spec
-
-_SIX_FIELDS = (
-    "max_speed_deg_s",
-    "max_acceleration_deg_s2",
-    "max_jerk_deg_s3",
-    "gear_ratio",
-    "torque_constant_nm_per_a",
-    "winding_resistance_ohm",
-    "rotor_inertia_kg_m2",
-    "viscous_friction_nm_s_per_rad",
-    "coulomb_friction_nm",
-    "iron_loss_at_top_speed_w",
+from robocell_cli.physics.robot_parameters import (
+    REQUIRED_WITHOUT_PRESET,
+    RobotParameters,
+    parse_parameters,
 )
-_SPEC_FIELDS = tuple(f.name for f in fields(KukaLikeSpec))
 
 
-def _as_float(value: Any, where: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float):
-        raise ValueError(f"{where} must be a number, got {value!r}")
-    if not math.isfinite(value):
-        raise ValueError(f"{where} must be finite, got {value!r}")
-    return float(value)
-
-
-def _as_floats(value: Any, length: int, where: str) -> tuple[float, ...]:
-    if isinstance(value, str | bytes) or not isinstance(value, Sequence):
-        raise ValueError(f"{where} must be a list of {length} numbers, got {value!r}")
-    if len(value) != length:
-        raise ValueError(f"{where} must have {length} values, got {len(value)}")
-    return tuple(_as_float(v, f"{where}[{k}]") for k, v in enumerate(value))
-
-
-def _coerce_field(name: str, value: Any, where: str) -> Any:
-    label = f"{where}: {name}"
-    if name == "name":
-        if not isinstance(value, str) or not value:
-            raise ValueError(f"{label} must be a non-empty string, got {value!r}")
-        return value
-    if name in _SIX_FIELDS:
-        return _as_floats(value, N_JOINTS, label)
-    if name == "position_limits_deg":
-        if isinstance(value, str | bytes) or not isinstance(value, Sequence):
-            raise ValueError(f"{label} must be a list of 6 [lower, upper] pairs")
-        if len(value) != N_JOINTS:
-            raise ValueError(f"{label} must have 6 [lower, upper] pairs, got {len(value)}")
-        return tuple(_as_floats(pair, 2, f"{label}[{k}]") for k, pair in enumerate(value))
-    if name == "link_mass_fractions":
-        return _as_floats(value, 7, label)
-    if name == "tool_tcp_m":
-        return _as_floats(value, 3, label)
-    return _as_float(value, label)
-
-
-def robot_model_from_dict(data: Mapping[str, Any]) -> RobotModel:
+def robot_model_from_dict(data: Mapping[str, Any] | RobotParameters) -> RobotModel:
     """Build a robot model from a plain dict (e.g. a cell file's inline robot).
 
     Two forms are accepted:
@@ -74,13 +31,14 @@ def robot_model_from_dict(data: Mapping[str, Any]) -> RobotModel:
       replaced (e.g. ``standby_power_w``, ``max_speed_deg_s``);
     * a complete spec: every field of :class:`KukaLikeSpec` without a default.
 
-    Field names are those of :class:`KukaLikeSpec`; per-joint fields are lists of six
-    numbers, ``position_limits_deg`` a list of six ``[lower, upper]`` pairs.
+    The fields are those of :class:`RobotParameters` (the names of :class:`KukaLikeSpec`);
+    per-joint fields are lists of six numbers, ``position_limits_deg`` a list of six
+    ``[lower, upper]`` pairs.
 
     Parameters
     ----------
     data
-        The mapping.
+        The mapping, or parameters already validated (a cell's ``model.parameters``).
 
     Returns
     -------
@@ -91,37 +49,20 @@ def robot_model_from_dict(data: Mapping[str, Any]) -> RobotModel:
     ------
     ValueError
         On an unknown preset or key, a missing field, a wrongly sized list, a non-number
-        or an inconsistent value; the message names the field.
+        or a value outside its range; one line naming every bad field.
     """
-    if not isinstance(data, Mapping):
-        raise ValueError(f"robot model must be a mapping, got {type(data).__name__}")
-    where = f"robot model {data.get('name', data.get('preset', '?'))!r}"
-    unknown = sorted(set(data) - set(_SPEC_FIELDS) - {"preset"})
-    if unknown:
-        raise ValueError(
-            f"{where}: unknown key(s) {', '.join(map(repr, unknown))}; "
-            f"known: preset, {', '.join(_SPEC_FIELDS)}"
-        )
-    values = {
-        name: _coerce_field(name, value, where) for name, value in data.items() if name != "preset"
-    }
-    if "preset" in data:
-        preset_name = data["preset"]
-        if not isinstance(preset_name, str):
-            raise ValueError(f"{where}: preset must be a string, got {preset_name!r}")
-        base = preset_spec(preset_name)
-        spec = replace(base, **values)
+    if isinstance(data, RobotParameters):
+        parameters = data
     else:
-        required = [
-            f.name
-            for f in fields(KukaLikeSpec)
-            if f.default is MISSING and f.default_factory is MISSING and f.name not in values
-        ]
-        if required:
-            raise ValueError(
-                f"{where}: missing field(s) {', '.join(required)} "
-                "(or give 'preset' to start from a preset)"
-            )
+        plain = dict(data) if isinstance(data, Mapping) else data
+        where = "robot model"
+        if isinstance(plain, dict):
+            where = f"robot model {plain.get('name', plain.get('preset', '?'))!r}"
+        parameters = parse_parameters(plain, where)
+    values = parameters.spec_values()
+    if parameters.preset is not None:
+        spec = replace(preset_spec(parameters.preset), **values)
+    else:
         spec = KukaLikeSpec(**values)
     return build_kuka_like_robot(spec)
 
@@ -139,3 +80,62 @@ def resolve_robot_model(model: str | Mapping[str, Any] | RobotModel) -> RobotMod
     if isinstance(model, str):
         return preset(model)
     return robot_model_from_dict(model)
+
+
+def _bounds(schema: dict[str, Any]) -> str:
+    rules = []
+    for key, sign in (
+        ("exclusiveMinimum", ">"),
+        ("minimum", ">="),
+        ("exclusiveMaximum", "<"),
+        ("maximum", "<="),
+    ):
+        if key in schema:
+            rules.append(f"{sign} {schema[key]}")
+    return ", ".join(rules)
+
+
+def _kind(schema: dict[str, Any]) -> tuple[str, str]:
+    """(type, constraints) of a property of the JSON Schema, in words."""
+    if schema.get("type") != "array":
+        if "enum" in schema:
+            return "string", "one of " + ", ".join(f"`{v}`" for v in schema["enum"])
+        if schema.get("minLength"):
+            return schema["type"], "non-empty"
+        return schema["type"], _bounds(schema)
+    size = schema["minItems"]
+    if schema["items"].get("type") == "array":
+        return f"list of {size} [lower, upper] pairs", "lower < upper"
+    inner_type, inner_rules = _kind(schema["items"])
+    return f"list of {size} {inner_type}s", inner_rules
+
+
+def parameters_table() -> str:
+    """The fields of :class:`RobotParameters` as the Markdown table of ``docs/physics.md``
+    (key, type, default without a preset, constraints, meaning with the unit).
+
+    A test keeps the page equal to this table.
+    """
+    defaults = {
+        f.name: f.default
+        for f in fields(KukaLikeSpec)
+        if f.default is not MISSING and f.name not in REQUIRED_WITHOUT_PRESET
+    }
+    rows = [
+        "| key | type | default (no preset) | constraints | meaning, unit |",
+        "|---|---|---|---|---|",
+    ]
+    properties = RobotParameters.model_json_schema()["properties"]
+    for name, schema in properties.items():
+        kind, rules = _kind(schema)
+        if name == "link_mass_fractions":
+            rules += ", sum 1"
+        if name == "preset":
+            default = "-"
+        elif name in REQUIRED_WITHOUT_PRESET:
+            default = "required"
+        else:
+            value = defaults[name]
+            default = f"`{list(value) if isinstance(value, tuple) else value}`"
+        rows.append(f"| `{name}` | {kind} | {default} | {rules or '-'} | {schema['description']} |")
+    return "\n".join(rows) + "\n"

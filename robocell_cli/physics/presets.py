@@ -11,6 +11,7 @@ from typing import Any
 
 from robocell_cli.physics.kuka_like import build_kuka_like_robot
 from robocell_cli.physics.model import KukaLikeSpec, RobotModel, Six
+from robocell_cli.physics.robot_parameters import PRESET_NAMES, PresetName
 
 
 def _six(values: Sequence[float]) -> Six:
@@ -116,7 +117,7 @@ def _quantec_spec(
 
 #: Per-preset values (public descriptions and data sheets, see docs/physics.md); the
 #: drive-train values the presets share are in :func:`_quantec_spec`.
-PRESET_DATA: dict[str, dict[str, Any]] = {
+PRESET_DATA: dict[PresetName, dict[str, Any]] = {
     "kr90-r3700": dict(
         payload_kg=90.0,
         nominal_reach_m=3.7,
@@ -193,11 +194,11 @@ PRESET_DATA: dict[str, dict[str, Any]] = {
     ),
 }
 
+#: Keyed by the names of :data:`~robocell_cli.physics.robot_parameters.PresetName` (the cell
+#: format's list), in its order; a name without data fails at import.
 _PRESETS: dict[str, KukaLikeSpec] = {
-    name: _quantec_spec(name=name, **row) for name, row in PRESET_DATA.items()
+    name: _quantec_spec(name=name, **PRESET_DATA[name]) for name in PRESET_NAMES
 }
-
-PRESET_NAMES: tuple[str, ...] = tuple(_PRESETS)
 
 
 def preset_spec(name: str) -> KukaLikeSpec:

@@ -176,9 +176,8 @@ class PhysicsSimulator:
         ref = robot.model
         if ref is None:
             raise SimulatorError(f"physics: robot {robot.name!r} has no model")
-        key = json.dumps(
-            {"preset": ref.preset, "parameters": ref.parameters}, sort_keys=True, default=str
-        )
+        given = ref.parameters.model_dump(exclude_unset=True) if ref.parameters else None
+        key = json.dumps({"preset": ref.preset, "parameters": given}, sort_keys=True)
         if key not in self._models:
             try:
                 if ref.preset is not None:

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from robocell_cli.cell.load import InputError, cell_from_text, dump_cell, load_cell
+from robocell_cli.cell.load import InputError, Problem, cell_from_text, dump_cell, load_cell
 from tests.conftest import EXAMPLE_CELLS, FIXTURES, INVALID_CELLS
 
 
@@ -219,16 +219,57 @@ def test_integers_are_numbers() -> None:
     assert cell.cycle_time == 5.0
 
 
-def test_robot_model_parameters_are_validated_at_load_time() -> None:
-    bad = "        preset: kr210-r2700\n        wings: 2\n"
+def _the_problem(text: str) -> Problem:
+    """The one problem of the cell ``text``."""
     with pytest.raises(InputError) as info:
-        cell_from_text(_with_robot_model(bad), "m.yaml")
+        cell_from_text(text, "m.yaml")
     (problem,) = info.value.problems
-    assert problem.path == "robots[0].model"
-    assert "unknown key(s) 'wings'" in problem.message
-    assert problem.line == 5  # the model mapping
-    negative = "        preset: kr210-r2700\n        standby_power_w: -5\n"
-    with pytest.raises(InputError, match="standby_power_w must be >= 0"):
-        cell_from_text(_with_robot_model(negative), "m.yaml")
-    with pytest.raises(InputError, match="unknown robot preset 'kr1'"):
-        cell_from_text(_with_robot_model("        preset: kr1\n"), "m.yaml")
+    return problem
+
+
+def test_robot_model_parameters_are_validated_at_load_time() -> None:
+    """Each problem inside ``model.parameters`` is located at its own field (issue 14)."""
+    problem = _the_problem(_with_robot_model("        preset: kr210-r2700\n        wings: 2\n"))
+    assert problem.path == "robots[0].model.parameters.wings"
+    assert "unknown key" in problem.message
+    assert (problem.line, problem.column) == (7, 9)  # the key "wings"
+    several = (
+        "        preset: kr210-r2700\n        standby_power_w: -5\n"
+        "        gear_ratio: [100, 100, 0, 100, 100, 100]\n"
+    )
+    with pytest.raises(InputError) as info:
+        cell_from_text(_with_robot_model(several), "m.yaml")
+    located = {(p.path, p.line, p.column) for p in info.value.problems}
+    assert located == {
+        ("robots[0].model.parameters.standby_power_w", 7, 26),
+        ("robots[0].model.parameters.gear_ratio[2]", 8, 32),  # the third value, 0
+    }
+    problem = _the_problem(_with_robot_model("        preset: kr1\n"))
+    assert problem.path == "robots[0].model.parameters.preset"
+    assert "Input should be 'kr90-r3700', 'kr210-r2700', 'kr300-r2500' or 'kr240-r2900'" in (
+        problem.message
+    )
+
+
+def test_preset_of_a_robot_model_is_located() -> None:
+    text = (
+        "name: c\nrobots:\n  - name: R\n    model: {preset: kr1000}\n"
+        "    vertices:\n      - {name: v, movement: {min: 1, max: 2}}\n"
+    )
+    problem = _the_problem(text)
+    assert (problem.path, problem.line, problem.column) == ("robots[0].model.preset", 4, 21)
+
+
+def test_incomplete_parameters_without_preset_name_the_missing_fields() -> None:
+    problem = _the_problem(_with_robot_model("        name: arm\n        payload_kg: 10\n"))
+    assert problem.path == "robots[0].model.parameters"
+    assert problem.line == 6  # the parameters mapping
+    assert "missing field(s) nominal_reach_m, base_height_m" in problem.message
+
+
+def test_null_robot_parameter_is_refused_at_its_field() -> None:
+    problem = _the_problem(
+        _with_robot_model("        preset: kr210-r2700\n        tool_radius_m:\n")
+    )
+    assert problem.path == "robots[0].model.parameters.tool_radius_m"
+    assert "give a value or leave the key out" in problem.message

@@ -8,6 +8,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
 from typer.testing import CliRunner
 
 from robocell_cli import __version__
@@ -30,6 +31,63 @@ def test_validate_stops_at_first_invalid() -> None:
     assert result.exit_code == 2
     assert "valid cell 'figure-2-1'" in result.stdout
     assert f"error: {bad}:8:9: robots[0].vertices[0].post_wiat: unknown key" in result.stderr
+    assert "Traceback" not in result.output
+
+
+@pytest.mark.parametrize(
+    ("fixture", "line", "column", "path", "message"),
+    [
+        # line 8 is "        wings: 2": the unknown key starts in column 9
+        (
+            "robot-parameters-unknown-key",
+            8,
+            9,
+            "wings",
+            "unknown key (check its spelling; see `robocell schema` for the allowed keys)",
+        ),
+        # line 8 is '        standby_power_w: "450"': the string starts in column 26
+        (
+            "robot-parameters-string-number",
+            8,
+            26,
+            "standby_power_w",
+            "Input should be a valid number; got '450'",
+        ),
+        # line 8 is "        max_speed_deg_s: [100, ...]": the five-value list, column 26
+        (
+            "robot-parameters-wrong-length",
+            8,
+            26,
+            "max_speed_deg_s",
+            "List should have at least 6 items after validation, not 5",
+        ),
+        # line 8 is "        total_mass_kg: -1068": the value starts in column 24
+        (
+            "robot-parameters-negative-mass",
+            8,
+            24,
+            "total_mass_kg",
+            "Input should be greater than 0 (allowed: > 0.0); got -1068",
+        ),
+        # line 10 is "          - [-5, -140]": the A2 pair starts in column 13
+        (
+            "robot-parameters-limits-inverted",
+            10,
+            13,
+            "position_limits_deg[1]",
+            "lower limit must be below the upper one, got [-5.0, -140.0]",
+        ),
+    ],
+)
+def test_validate_locates_the_bad_robot_parameter(
+    fixture: str, line: int, column: int, path: str, message: str
+) -> None:
+    """An error inside ``model.parameters`` names the exact field, its line and column."""
+    bad = FIXTURES / "invalid" / f"{fixture}.yaml"
+    result = runner.invoke(app, ["validate", str(bad)])
+    assert result.exit_code == 2, result.output
+    (error,) = result.stderr.strip().splitlines()
+    assert error == f"error: {bad}:{line}:{column}: robots[0].model.parameters.{path}: {message}"
     assert "Traceback" not in result.output
 
 

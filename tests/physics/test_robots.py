@@ -85,17 +85,40 @@ def test_dict_full_spec_builds_the_same_model_as_the_preset() -> None:
 @pytest.mark.parametrize(
     ("data", "message"),
     [
-        ({"preset": "kr210-r2700", "colour": "orange"}, "unknown key.*'colour'"),
-        ({"preset": "kr210-r2700", "max_speed_deg_s": [1, 2, 3]}, "must have 6 values"),
-        ({"preset": "kr210-r2700", "standby_power_w": "lots"}, "must be a number"),
-        ({"preset": "kr210-r2700", "standby_power_w": -1}, "standby_power_w must be >= 0"),
-        ({"preset": "kr210-r2700", "regeneration_efficiency": 2}, "within \\[0, 1\\]"),
-        ({"preset": "kr210-r2700", "gear_ratio": [0, 1, 1, 1, 1, 1]}, "gear_ratio of A1"),
+        ({"preset": "kr210-r2700", "colour": "orange"}, "colour: unknown key; known: preset"),
+        (
+            {"preset": "kr210-r2700", "max_speed_deg_s": [1, 2, 3]},
+            "max_speed_deg_s: List should have at least 6 items",
+        ),
+        (
+            {"preset": "kr210-r2700", "max_speed_deg_s": [1] * 7},
+            "max_speed_deg_s: List should have at most 6 items",
+        ),
+        (
+            {"preset": "kr210-r2700", "standby_power_w": "lots"},
+            "standby_power_w: Input should be a valid number, got 'lots'",
+        ),
+        ({"preset": "kr210-r2700", "standby_power_w": True}, "should be a valid number"),
+        ({"preset": "kr210-r2700", "standby_power_w": float("nan")}, "finite number"),
+        ({"preset": "kr210-r2700", "standby_power_w": None}, "leave the key out"),
+        (
+            {"preset": "kr210-r2700", "standby_power_w": -1},
+            "standby_power_w: Input should be greater than or equal to 0, got -1",
+        ),
+        ({"preset": "kr210-r2700", "regeneration_efficiency": 2}, "less than or equal to 1"),
+        ({"preset": "kr210-r2700", "supply_efficiency": 0}, "supply_efficiency: .* greater than 0"),
+        ({"preset": "kr210-r2700", "total_mass_kg": 0}, "total_mass_kg: .* greater than 0"),
+        ({"preset": "kr210-r2700", "gear_ratio": [0, 1, 1, 1, 1, 1]}, r"gear_ratio\[0\]: "),
         (
             {"preset": "kr210-r2700", "position_limits_deg": [[10, -10]] + [[-1, 1]] * 5},
-            "lower < upper",
+            r"position_limits_deg\[0\]: lower limit must be below the upper one",
         ),
-        ({"preset": "nope"}, "unknown robot preset 'nope'"),
+        (
+            {"preset": "kr210-r2700", "link_mass_fractions": [0.5] * 7},
+            "link_mass_fractions: the shares must sum to 1, got 3.500000",
+        ),
+        ({"preset": "kr210-r2700", "tool_tcp_m": [0.1, 0.2]}, "tool_tcp_m: List should"),
+        ({"preset": "nope"}, "preset: Input should be 'kr90-r3700', 'kr210-r2700'"),
         ({"name": "x", "payload_kg": 10}, "missing field.*base_height_m"),
         ("kr210-r2700", "must be a mapping"),
     ],
