@@ -23,8 +23,10 @@ from pydantic import (
     BaseModel,
     ConfigDict,
     Field,
+    SerializerFunctionWrapHandler,
     ValidationError,
     field_validator,
+    model_serializer,
     model_validator,
 )
 
@@ -230,6 +232,13 @@ class RobotParameters(BaseModel):
                     "from a preset)"
                 )
         return self
+
+    @model_serializer(mode="wrap")
+    def _given_only(self, handler: SerializerFunctionWrapHandler) -> dict[str, Any]:
+        """Dumps hold the given fields only (a left-out field is not ``null``), so a dumped
+        cell validates again, as the loop and the command simulator's protocol need."""
+        data: dict[str, Any] = handler(self)
+        return {name: value for name, value in data.items() if name in self.model_fields_set}
 
     @property
     def given(self) -> frozenset[str]:

@@ -168,7 +168,7 @@ def test_bad_movements_are_simulator_errors() -> None:
     bad_model = copy.deepcopy(data)
     bad_model["robots"][0]["model"] = {"parameters": {"preset": "kr210-r2700", "wings": 2}}
     # a bad robot model is refused when the cell is loaded, before any simulator runs
-    with pytest.raises(ValidationError, match="unknown key"):
+    with pytest.raises(ValidationError, match=r"model\.parameters\.wings\n  Extra inputs"):
         cell_of(bad_model)
     with pytest.raises(SimulatorError, match="no vertex 'nope'"):
         PhysicsSimulator().measure(cell_of(data), "nope", 50.0)
