@@ -181,3 +181,16 @@ def test_loading_a_physics_cell_imports_no_numerics() -> None:
         "robocell_cli.physics",
         "robocell_cli.physics.robot_parameters",
     }
+
+
+def test_a_dumped_cell_validates_again_with_the_given_fields_only() -> None:
+    """model_dump (the loop's rebuild, the command simulator's protocol) holds the given
+    parameters only, no nulls, and validates to the same cell."""
+    cell = load_cell(example("physics-turntable"))
+    for mode in ("python", "json"):
+        data = cell.model_dump(mode=mode, by_alias=True)
+        assert data["robots"][0]["model"]["parameters"] == {
+            "preset": "kr240-r2900",
+            "tool_radius_m": 0.3,
+        }
+        assert Cell.model_validate(data) == cell
