@@ -123,6 +123,8 @@ class RobotParameters(BaseModel):
     fields are lists of six values, A1..A6.
     """
 
+    # the configuration of the cell format's models (cell.model.StrictModel, which this
+    # lower layer cannot import): unknown keys refused, strict types, immutable
     model_config = ConfigDict(
         extra="forbid",
         strict=True,

@@ -124,9 +124,9 @@ def test_schema_describes_the_parameters() -> None:
             ), name
 
 
-def test_docs_table_is_the_generated_one() -> None:
-    page = (ROOT / "docs" / "physics.md").read_text()
-    assert parameters_table() in page
+@pytest.mark.parametrize("page", ["physics.md", "cell-format.md"])
+def test_docs_table_is_the_generated_one(page: str) -> None:
+    assert parameters_table() in (ROOT / "docs" / page).read_text()
 
 
 def test_docs_examples_are_valid_robot_models() -> None:
