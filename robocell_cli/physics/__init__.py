@@ -1,10 +1,12 @@
 """Built-in physics simulator of robot cells (a stand-in for Process Simulate + KUKA KRC).
 
-Pure numpy, vectorised over time samples:
+Pure numpy, vectorised over time samples (but the declared parameters):
 
 * :mod:`~robocell_cli.physics.model`: the robot model types (6-axis arms, specs, idle modes);
 * :mod:`~robocell_cli.physics.kuka_like`: the KUKA-like builder and the spec's validation;
 * :mod:`~robocell_cli.physics.presets`: the four presets, as data;
+* :mod:`~robocell_cli.physics.robot_parameters`: a cell file's inline parameters, declared
+  (pydantic only; the cell format uses it);
 * :mod:`~robocell_cli.physics.parameters`: models from a cell file's parameters;
 * :mod:`~robocell_cli.physics.kinematics`: forward kinematics, base placement;
 * :mod:`~robocell_cli.physics.dynamics`: recursive Newton-Euler inverse dynamics, drives;
