@@ -28,6 +28,7 @@ from robocell_cli.cell.model import (
     WaitPower,
 )
 from robocell_cli.energy.sources import EnergyModel, EnergySource, speed_map
+from robocell_cli.energy.speed_map import SPEED_STEP
 from robocell_cli.milp.backends import DEFAULT_BACKEND, SolveOptions
 from robocell_cli.milp.result import SolveStatus
 from robocell_cli.schedule import Schedule
@@ -56,9 +57,6 @@ NEIGHBOUR_SPEED_FACTORS = (0.85, 1.15)
 
 MAX_REFINEMENTS = 6
 """Energy re-solves the refinement may add."""
-
-SPEED_STEP = 0.01
-"""Joint-speed limit resolution of the interpolation phase, % (as in Process Simulate)."""
 
 INITIAL_SPEEDS_FRACTIONS = (0.0, 0.25, 0.5, 0.75, 1.0)
 """The five initial limits, as fractions of the speed range (10, 32.5, 55, 77.5, 100 %)."""
@@ -185,8 +183,13 @@ def _near_misses(graph: CellGraph, schedule: Schedule, known: set[Resolution]) -
 def interpolate_speeds(cell: Cell, schedule: Schedule) -> Schedule:
     """Interpolation phase: each vertex's speed limit from its scheduled duration.
 
-    Rounded up to the next 0.01 %, so the simulated movement is never longer than the
-    scheduled one (the rest becomes waiting).  Returns the schedule with those speeds.
+    Rounded up to the next 0.01 % (:data:`SPEED_STEP`), so the simulated movement is never
+    longer than the scheduled one (the rest becomes waiting) and shorter by less than
+    :meth:`SpeedDurationMap.duration_resolution
+    <robocell_cli.energy.speed_map.SpeedDurationMap.duration_resolution>`, which the replay
+    simulator's zone check holds to the schedule
+    (:func:`robocell_cli.schedule.timeline.as_run_for_zones`).  Returns the schedule with
+    those speeds.
     """
     speeds: dict[str, float | None] = {}
     for robot in schedule.robots:
