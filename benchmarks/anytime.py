@@ -2,6 +2,7 @@
 
     python benchmarks/anytime.py [--sizes S M L] [--seeds 1 2 3 4 5] [--time-limit 120]
                                  [--threads 2] [--snapshots 10 60 120] [--out FILE]
+                                 [--json FILE] [--cache DIR]
 
 Each cell runs once, in a fresh child process (so its memory peak is its own), through
 ``robocell_cli.solve.anytime.optimise_anytime`` with ``--threads`` threads and one total time
@@ -76,24 +77,53 @@ def stand_in(size: str, seed: int) -> dict[str, Any]:
     return data
 
 
+def generated_cell(size: str, seed: int, cache: Path | None = None) -> Any:
+    """The generated alternatives cell of a size and seed (``Cell``).
+
+    With ``cache`` a directory, the cell is read from ``<cache>/<name>.json`` when there, else
+    generated and written there (generating a 12-robot cell solves its default choice's
+    time MILP exactly, a minute or more; the cells are deterministic in the generator's code,
+    so a cache is valid for one version of it only).
+    """
+    from robocell_cli.cell.model import Cell
+    from robocell_cli.generator import generate_cell, parse_cfg
+
+    name = f"{CFG[size].removesuffix('.cfg')}-s{seed}"
+    path = None if cache is None else cache / f"{name}.json"
+    if path is not None and path.is_file():
+        return Cell.model_validate_json(path.read_text(encoding="utf-8"))
+    params = parse_cfg((CFG_DIR / CFG[size]).read_text(encoding="utf-8"))
+    cell = generate_cell(params, seed, name=name)
+    if path is not None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(".tmp")
+        tmp.write_text(cell.model_dump_json(), encoding="utf-8")
+        tmp.replace(path)
+    return cell
+
+
 def run_one(
-    size: str, seed: int, time_limit: float, threads: int, cells: str = "generated"
+    size: str,
+    seed: int,
+    time_limit: float,
+    threads: int,
+    cells: str = "generated",
+    cache: Path | None = None,
 ) -> dict[str, Any]:
     """One anytime run (in this process); JSON-ready figures."""
     from robocell_cli.cell.graph import build_graph
     from robocell_cli.cell.model import Cell
-    from robocell_cli.generator import generate_cell, parse_cfg
     from robocell_cli.milp.backends import quiet_native_noise
     from robocell_cli.solve.anytime import AnytimeOptions, optimise_anytime
 
     if cells == "generated":
-        params = parse_cfg((CFG_DIR / CFG[size]).read_text(encoding="utf-8"))
-        cell = generate_cell(params, seed, name=f"{CFG[size].removesuffix('.cfg')}-s{seed}")
+        cell = generated_cell(size, seed, cache)
         cycle, relax = cell.cycle_time, None
     else:
         cell = Cell.model_validate(stand_in(size, seed))
         cycle, relax = None, RELAX_PERCENT
     graph = build_graph(cell)
+    load_before = os.getloadavg()
     started = time.perf_counter()
     with quiet_native_noise():
         result = optimise_anytime(
@@ -123,6 +153,8 @@ def run_one(
         "wall": wall,
         "history": [(p.seconds, p.energy, p.bound) for p in result.history],
         "max_rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
+        "load_before": load_before,
+        "load_after": os.getloadavg(),
         "notes": result.notes,
     }
 
@@ -208,6 +240,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--snapshots", nargs="+", type=float, default=[10.0, 60.0, 120.0])
     parser.add_argument("--out", type=Path, default=None, help="Markdown file (default stdout)")
     parser.add_argument("--json", type=Path, default=None, help="raw results as JSON")
+    parser.add_argument(
+        "--cache",
+        type=Path,
+        default=None,
+        help="directory of generated cells (read if there, else written; see generated_cell)",
+    )
     parser.add_argument("--one", nargs=2, metavar=("SIZE", "SEED"), help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.one:
@@ -215,7 +253,9 @@ def main(argv: list[str] | None = None) -> int:
             import logging
 
             logging.basicConfig(level=logging.DEBUG, format="%(message)s")
-        row = run_one(args.one[0], int(args.one[1]), args.time_limit, args.threads, args.cells)
+        row = run_one(
+            args.one[0], int(args.one[1]), args.time_limit, args.threads, args.cells, args.cache
+        )
         sys.stdout.write(json.dumps(row) + "\n")
         return 0
     rows: list[dict[str, Any]] = []
@@ -234,6 +274,7 @@ def main(argv: list[str] | None = None) -> int:
                 str(args.threads),
                 "--cells",
                 args.cells,
+                *(["--cache", str(args.cache)] if args.cache is not None else []),
             ]
             done = subprocess.run(cmd, capture_output=True, text=True, check=False)
             if done.returncode != 0:

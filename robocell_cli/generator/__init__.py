@@ -18,7 +18,13 @@ end only after the put robot left the table (height 0), and the next put only af
 taking robot left it (height 1); the table's positions are paired (compatible positions).
 Collision zones join random positions/paths of neighbouring robots.  The production cycle
 time is a dilatation factor times the shortest cycle of the default choice (solved
-exactly by the time MILP, so it is feasible by construction).
+exactly by the time MILP), or, where the default choice has no collision-free schedule at
+that longer cycle time, the longest cycle time below it at which it has one.  (Feasibility
+is not monotone in the cycle time: the hand-overs tie neighbouring robots' activities
+together within bounded stays, so the only slack of a robot is its wait at home, and a zone
+whose phases could be ordered across the cycle boundary at a short cycle time may be
+impossible to order at a longer one.  On the 12-robot set this happens for seed 2 (the
+default choice has no schedule at any cycle time from the dilated one on).)
 
 All randomness comes from one ``random.Random(seed)``: the same parameters and seed give
 the same cell.
@@ -27,16 +33,23 @@ the same cell.
 from __future__ import annotations
 
 import itertools
+import math
 import random
 from dataclasses import dataclass, replace
 from typing import Any
 
-from robocell_cli.cell.graph import build_graph
+from robocell_cli.cell.graph import CellGraph, build_graph
 from robocell_cli.cell.model import Cell
-from robocell_cli.milp.backends import SolveOptions
-from robocell_cli.solve.optimise import optimise_time
+from robocell_cli.milp.backends import SolveOptions, get_backend
+from robocell_cli.milp.build import build_time_milp
+from robocell_cli.milp.result import SolveStatus
+from robocell_cli.solve.optimise import fastest_at_cycle, optimise_time
 
 Range = tuple[float, float]
+
+_EXACT = SolveOptions(time_limit=None, threads=1)
+"""The generator's solves: no time limit (a limit would make the cell depend on the
+machine's load), one thread (deterministic)."""
 
 
 @dataclass(frozen=True)
@@ -283,8 +296,9 @@ def generate_cell(
         "compatible_positions": compatible,
     }
     cell = Cell.model_validate(data)
-    fastest = _default_choice_cycle(data, solver)
-    cycle = round(fastest * _uniform(rng, params.dilatation), 6)
+    fixed = _default_choice_graph(data)
+    fastest = _shortest_cycle(fixed, solver, data["name"])
+    cycle = _feasible_cycle(fixed, round(fastest * _uniform(rng, params.dilatation), 6), solver)
     return cell.model_copy(update={"cycle_time": cycle})
 
 
@@ -326,8 +340,9 @@ def _zones(robots: list[dict[str, Any]], rng: random.Random, count: int) -> list
     return zones
 
 
-def _default_choice_cycle(data: dict[str, Any], solver: str) -> float:
-    """Shortest cycle (s) with every robot in its default order at its first positions."""
+def _default_choice_graph(data: dict[str, Any]) -> CellGraph:
+    """The cell with every robot in its default order at its first positions (and the
+    zones, links and compatible positions of that choice only)."""
     robots = []
     for robot in data["robots"]:
         vs = []
@@ -359,13 +374,51 @@ def _default_choice_cycle(data: dict[str, Any], solver: str) -> float:
     fixed = Cell.model_validate(
         {**data, "robots": robots, "collision_zones": zones, "compatible_positions": compatible}
     )
-    graph = build_graph(fixed)
-    outcome = optimise_time(
-        graph, graph.collision_zones, solver=solver, options=SolveOptions(threads=1)
-    )
+    return build_graph(fixed)
+
+
+def _shortest_cycle(graph: CellGraph, solver: str, name: str) -> float:
+    """Shortest collision-free cycle (s) of a graph with every zone, by the time MILP."""
+    outcome = optimise_time(graph, graph.collision_zones, solver=solver, options=_EXACT)
     if outcome.cycle_time is None or not outcome.status.has_solution:
-        raise RuntimeError(f"the default choice of {data['name']!r} has no schedule")
+        raise RuntimeError(f"the default choice of {name!r} has no schedule")
     return float(outcome.cycle_time)
+
+
+def _feasible_cycle(graph: CellGraph, cycle: float, solver: str) -> float:
+    """``cycle`` (s) if ``graph`` has a collision-free schedule at it, else the longest
+    cycle time below it that has one (the time MILP minimising tau = 1/omega subject to
+    omega <= ``cycle``; the shortest cycle is one, so it exists), rounded down to the
+    microsecond and checked again.
+
+    Raises
+    ------
+    RuntimeError
+        If that MILP is not solved to optimality or the rounded cycle time has no schedule.
+    """
+    options = replace(_EXACT, relative_gap=1.0)  # any schedule will do
+    if fastest_at_cycle(graph, cycle, graph.collision_zones, solver, options).status.has_solution:
+        return cycle
+    built = build_time_milp(graph, graph.collision_zones)
+    tau = built.frame.tau
+    assert tau is not None
+    variables = list(built.model.variables)
+    spec = variables[tau.index]
+    variables[tau.index] = replace(spec, lb=max(spec.lb, 1.0 / cycle))
+    model = replace(built.model, variables=variables)
+    model.set_objective(model.objective, "min")  # the time objective is tau: now the least
+    result = get_backend(solver).solve(model, _EXACT)
+    if result.status != SolveStatus.OPTIMAL:
+        raise RuntimeError(
+            f"the longest collision-free cycle of the default choice up to {cycle:g} s: "
+            f"{result.status.value}"
+        )
+    shorter = math.floor(1e6 / result.values[tau.index]) / 1e6
+    if not fastest_at_cycle(
+        graph, shorter, graph.collision_zones, solver, options
+    ).status.has_solution:
+        raise RuntimeError(f"the default choice has no schedule at {shorter:g} s")
+    return shorter
 
 
 def small(robots: int = 5) -> GeneratorParameters:

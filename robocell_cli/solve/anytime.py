@@ -88,6 +88,7 @@ from robocell_cli.schedule.timeline import (
     zones_too_close,
 )
 from robocell_cli.solve.checker import check_schedule
+from robocell_cli.solve.greedy import greedy_zone_sides
 from robocell_cli.solve.optimise import fastest_at_cycle, optimise_time, relaxed
 from robocell_cli.solve.result import EnergyFigures, Result
 
@@ -567,6 +568,8 @@ class _Run:
         self.full_result: SolveResult | None = None
         self.time_schedule: Schedule | None = None
         self.time_values: dict[str, float] = {}
+        self.fixed_choices: dict[tuple[str, int, int], float] | None = None
+        """The alternatives of the first schedule when the greedy construction made it."""
         self.failure = ""
 
     # ---- helpers
@@ -610,6 +613,23 @@ class _Run:
         # positions): only the zone sides are left to the time MILP, which makes the first
         # schedule quick; the search frees the choices later, neighbourhood by neighbourhood
         choices = default_choices(graph) if cycle is not None and graph.has_alternatives else None
+        if cycle is not None and choices is not None:
+            # their zone sides decided greedily on the cell restricted to them (solve/greedy.py)
+            greedy = greedy_zone_sides(
+                graph,
+                cycle,
+                choices,
+                lambda model, seconds, gap: self.solve(model, seconds, SolveHooks(), gap),
+                budget,
+            )
+            self.notes.extend(greedy.notes)
+            if greedy.schedule is not None:
+                self.time_schedule = greedy.schedule
+                self.fixed_choices = choices
+                return cycle
+            # the restricted time MILP is the default choices' time MILP: none at this cycle
+            # time (or none found in time); the time MILP chooses the alternatives
+            choices = None
         while not self.interrupt.is_set:
             _log.debug("time loop: %d zones", len(resolutions))
             seconds = budget - time.perf_counter()
@@ -683,6 +703,13 @@ class _Run:
         master = self.master
         assert master is not None
         model = master.built.model
+        if self.fixed_choices is not None and master.built.variables.choices is not None:
+            # the greedy schedule's alternatives, by the master's names (as the time MILP's)
+            self.time_values = {
+                model.variables[var.index].name: self.fixed_choices[key]
+                for key, var in master.built.variables.choices.binaries.items()
+                if key in self.fixed_choices
+            }
         bounds: dict[int, tuple[float, float]] = {}
         choices = master.built.variables.choices
         # the alternatives' idle modes at their base mode (A13), like the motors-on picks
@@ -1020,14 +1047,18 @@ def optimise_anytime(
         run.debug("master built")
         if interrupt.is_set:
             return
-        if options.threads >= 2 and options.full_milp:
+        run.construct()
+        run.debug("constructed")
+        # the bound thread starts after the construction: translating the full master for
+        # the solver is Python work, and while it held the GIL the construction's own
+        # translation waited (seconds on 12-robot cells)
+        if options.threads >= 2 and options.full_milp and not interrupt.is_set:
             threading.Thread(
-                target=guarded(lambda: run.full_solve(run.remaining(), None)),
+                # hinted with the construction's schedule, when there is one
+                target=guarded(lambda: run.full_solve(run.remaining(), state.values)),
                 name="anytime-bound",
                 daemon=True,
             ).start()
-        run.construct()
-        run.debug("constructed")
         if state.values is None:
             return
         if options.threads >= 2 and options.full_milp:
