@@ -19,7 +19,7 @@ taking robot left it (height 1); the table's positions are paired (compatible po
 Collision zones join random positions/paths of neighbouring robots.  The production cycle
 time is a dilatation factor times the shortest cycle of the default choice (solved
 exactly by the time MILP), or, where the default choice has no collision-free schedule at
-that longer cycle time, the longest cycle time below it at which it has one.  (Feasibility
+that longer cycle time, a shorter one at which it has (:func:`_feasible_cycle`).  (Feasibility
 is not monotone in the cycle time: the hand-overs tie neighbouring robots' activities
 together within bounded stays, so the only slack of a robot is its wait at home, and a zone
 whose phases could be ordered across the cycle boundary at a short cycle time may be
@@ -33,16 +33,13 @@ the same cell.
 from __future__ import annotations
 
 import itertools
-import math
 import random
 from dataclasses import dataclass, replace
 from typing import Any
 
 from robocell_cli.cell.graph import CellGraph, build_graph
 from robocell_cli.cell.model import Cell
-from robocell_cli.milp.backends import SolveOptions, get_backend
-from robocell_cli.milp.build import build_time_milp
-from robocell_cli.milp.result import SolveStatus
+from robocell_cli.milp.backends import SolveOptions
 from robocell_cli.solve.optimise import fastest_at_cycle, optimise_time
 
 Range = tuple[float, float]
@@ -78,7 +75,8 @@ class GeneratorParameters:
     collisions
         Number of collision zones (integer range).
     dilatation
-        Cycle time = dilatation * the default choice's shortest cycle.
+        Cycle time = dilatation * the default choice's shortest cycle (less where the
+        default choice cannot run at that: :func:`_feasible_cycle`).
     idle_modes
         How many of the power modes after motors on each robot has (integer range).
     """
@@ -298,7 +296,7 @@ def generate_cell(
     cell = Cell.model_validate(data)
     fixed = _default_choice_graph(data)
     fastest = _shortest_cycle(fixed, solver, data["name"])
-    cycle = _feasible_cycle(fixed, round(fastest * _uniform(rng, params.dilatation), 6), solver)
+    cycle = _feasible_cycle(fixed, fastest, _uniform(rng, params.dilatation), solver)
     return cell.model_copy(update={"cycle_time": cycle})
 
 
@@ -385,40 +383,22 @@ def _shortest_cycle(graph: CellGraph, solver: str, name: str) -> float:
     return float(outcome.cycle_time)
 
 
-def _feasible_cycle(graph: CellGraph, cycle: float, solver: str) -> float:
-    """``cycle`` (s) if ``graph`` has a collision-free schedule at it, else the longest
-    cycle time below it that has one (the time MILP minimising tau = 1/omega subject to
-    omega <= ``cycle``; the shortest cycle is one, so it exists), rounded down to the
-    microsecond and checked again.
-
-    Raises
-    ------
-    RuntimeError
-        If that MILP is not solved to optimality or the rounded cycle time has no schedule.
+def _feasible_cycle(graph: CellGraph, fastest: float, dilatation: float, solver: str) -> float:
+    """The cycle time, s: ``fastest * dilatation`` if ``graph`` has a collision-free schedule
+    at it, else the first with one of ``fastest * (1 + (dilatation - 1) / 2**k)`` for
+    k = 1..4, else ``fastest`` (the shortest cycle, which has one); each rounded to the
+    microsecond.  Each try is a time MILP at a fixed cycle time stopped at its first
+    solution (or its proof of infeasibility), without a time limit, so the result does not
+    depend on the machine.
     """
     options = replace(_EXACT, relative_gap=1.0)  # any schedule will do
-    if fastest_at_cycle(graph, cycle, graph.collision_zones, solver, options).status.has_solution:
-        return cycle
-    built = build_time_milp(graph, graph.collision_zones)
-    tau = built.frame.tau
-    assert tau is not None
-    variables = list(built.model.variables)
-    spec = variables[tau.index]
-    variables[tau.index] = replace(spec, lb=max(spec.lb, 1.0 / cycle))
-    model = replace(built.model, variables=variables)
-    model.set_objective(model.objective, "min")  # the time objective is tau: now the least
-    result = get_backend(solver).solve(model, _EXACT)
-    if result.status != SolveStatus.OPTIMAL:
-        raise RuntimeError(
-            f"the longest collision-free cycle of the default choice up to {cycle:g} s: "
-            f"{result.status.value}"
-        )
-    shorter = math.floor(1e6 / result.values[tau.index]) / 1e6
-    if not fastest_at_cycle(
-        graph, shorter, graph.collision_zones, solver, options
-    ).status.has_solution:
-        raise RuntimeError(f"the default choice has no schedule at {shorter:g} s")
-    return shorter
+    factors = [dilatation, *(1.0 + (dilatation - 1.0) / 2**k for k in range(1, 5))]
+    for factor in factors:
+        cycle = round(fastest * factor, 6)
+        found = fastest_at_cycle(graph, cycle, graph.collision_zones, solver, options)
+        if found.status.has_solution:
+            return cycle
+    return fastest
 
 
 def small(robots: int = 5) -> GeneratorParameters:

@@ -431,7 +431,8 @@ class _State:
 
     def raise_bound(self, bound: float, source: str) -> None:
         with self.lock:
-            if math.isnan(bound) or (self.bound is not None and bound <= self.bound):
+            # a solve cut short before its first LP reports -inf: no bound yet
+            if not math.isfinite(bound) or (self.bound is not None and bound <= self.bound):
                 return
             if self.energy is not None:
                 bound = min(bound, self.energy)
@@ -915,13 +916,20 @@ class _Run:
                     spec = model.variables[k]
                     value = min(max(incumbent[k], spec.lb), spec.ub)
                     bounds[k] = (value, value)
+        # rows whose every variable is fixed are constants that the incumbent satisfies:
+        # left out, they cost the solver nothing to translate (most rows of a robot or pair
+        # neighbourhood on a 12-robot cell)
+        fixed = {k for k, (lo, hi) in bounds.items() if lo == hi}
+        constant = {
+            r for r, row in enumerate(model.constraints) if all(k in fixed for k in row.terms)
+        }
         # lazy: a free zone whose rows hold with slack for both of its orders in the
         # incumbent is left out (its rows dropped) until a sub-solution violates it
         lazy = {k for k in free if k in master.zone_of and self._far(k, incumbent)}
         sub = model
         while True:
-            if lazy:
-                dropped = {r for k in lazy for r in master.rows_of.get(k, ())}
+            dropped = constant | {r for k in lazy for r in master.rows_of.get(k, ())}
+            if dropped:
                 sub = replace(
                     model,
                     constraints=[c for r, c in enumerate(model.constraints) if r not in dropped],

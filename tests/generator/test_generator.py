@@ -99,3 +99,45 @@ def test_cli_generate_writes_valid_cells(tmp_path: Path) -> None:
     cfg.write_text("# nothing useful\n5\n", encoding="utf-8")
     broken = runner.invoke(app, ["generate", "--config", str(cfg), "-o", str(tmp_path)])
     assert broken.exit_code == 2 and "broken.cfg" in broken.output
+
+
+# short stays and one position per activity: little slack, so a longer cycle can be
+# infeasible where a shorter one was not (seed 28: the dilated cycle time is such a one)
+TIGHT = GeneratorParameters(
+    robots=3,
+    points=(1, 1),
+    sequences=(1, 2),
+    sequence_length=(1, 2),
+    collisions=(8, 12),
+    static_prolongation=(0.0, 3.0),
+)
+
+
+def test_cycle_time_is_one_the_default_choice_runs_at() -> None:
+    """Feasibility is not monotone in the cycle time (module docstring).  For TIGHT seed 28
+    the dilated cycle time (1.18 times the shortest) has no schedule for the default
+    choice, so the generator takes a shorter one: the default choice (restricted by the
+    anytime solve's own code, not the generator's) has a schedule at the cell's cycle time,
+    within 1.2 times its shortest cycle, that the checker passes; at 1.2 times the
+    shortest cycle it has none, though it has one at the shortest."""
+    from robocell_cli.solve.anytime import default_choices
+    from robocell_cli.solve.checker import check_schedule
+    from robocell_cli.solve.greedy import restrict_to_choices
+    from robocell_cli.solve.optimise import fastest_at_cycle, optimise_time
+
+    cell = generate_cell(TIGHT, 28)
+    assert cell.cycle_time is not None
+    graph = build_graph(cell)
+    choices = default_choices(graph)
+    assert choices is not None
+    restricted = restrict_to_choices(graph, choices)
+    options = SolveOptions(time_limit=None, threads=1)
+    shortest = optimise_time(restricted, restricted.collision_zones, options=options)
+    assert shortest.cycle_time is not None and shortest.status == SolveStatus.OPTIMAL
+    assert shortest.cycle_time <= cell.cycle_time <= 1.2 * shortest.cycle_time
+    there = fastest_at_cycle(restricted, cell.cycle_time, restricted.collision_zones)
+    assert there.schedule is not None
+    report = check_schedule(cell, there.schedule, graph.collision_zones, graph=graph)
+    assert report.ok, report.violations
+    longer = fastest_at_cycle(restricted, 1.2 * shortest.cycle_time, restricted.collision_zones)
+    assert longer.status == SolveStatus.INFEASIBLE
