@@ -103,7 +103,8 @@ def test_cli_generate_writes_valid_cells(tmp_path: Path) -> None:
 
 # short stays and one position per activity: little slack, so a longer cycle can be
 # infeasible where a shorter one was not (seed 28: the dilated cycle time is such a one)
-TIGHT = GeneratorParameters(
+TIGHT = replace(
+    TINY,
     robots=3,
     points=(1, 1),
     sequences=(1, 2),
