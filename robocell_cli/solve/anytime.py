@@ -54,6 +54,7 @@ import threading
 import time
 from collections import defaultdict
 from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import Future
 from dataclasses import dataclass, field, replace
 
 from robocell_cli.cell.graph import CellGraph, GraphPath, Resolution
@@ -548,11 +549,12 @@ class _Run:
         options: AnytimeOptions,
         interrupt: Interrupt,
         state: _State,
-        energy: dict[int, VertexEnergy] | None = None,
+        energy: Future[dict[int, VertexEnergy]],
     ) -> None:
         self.graph = graph
-        self.energy = None if energy is None else EnergyModel("measured", energy)
-        """The energy data, computed once (it takes seconds on large cells)."""
+        self._energy = energy
+        """The energy data, computed once (it takes seconds on large cells), in a thread of
+        its own while the first zone sides are decided, which need no energies."""
         self.options = options
         self.interrupt = interrupt
         self.state = state
@@ -574,6 +576,19 @@ class _Run:
         self.failure = ""
 
     # ---- helpers
+
+    def energy_data(self) -> dict[int, VertexEnergy]:
+        """The energy data (waits for it; re-raises an error computing it)."""
+        return self._energy.result()
+
+    @property
+    def energy(self) -> EnergyModel:
+        return EnergyModel("measured", self.energy_data())
+
+    def energy_failed(self) -> None:
+        """Re-raise at once an error of the energy computation, if it has failed."""
+        if self._energy.done() and self._energy.exception() is not None:
+            self._energy.result()
 
     def debug(self, what: str) -> None:
         _log.debug("%.2f s: %s", time.perf_counter() - self.state.started, what)
@@ -620,7 +635,7 @@ class _Run:
                 graph,
                 cycle,
                 choices,
-                lambda model, seconds, gap: self.solve(model, seconds, SolveHooks(), gap),
+                self._greedy_solve,
                 budget,
             )
             self.notes.extend(greedy.notes)
@@ -697,6 +712,10 @@ class _Run:
             known.update(new)
             resolutions.extend(new)
         return None
+
+    def _greedy_solve(self, model: LinearModel, seconds: float, gap: float) -> SolveResult:
+        self.energy_failed()  # missing energy data ends the run now, not after the sides
+        return self.solve(model, seconds, SolveHooks(), gap)
 
     # ---- 3. construction
 
@@ -1024,9 +1043,20 @@ def optimise_anytime(
         raise ValueError(f"time limit must be positive, got {options.time_limit}")
     started = time.perf_counter()
     interrupt = interrupt or Interrupt()
-    energy = energy or try_measured_energy(graph) or measured_energy(graph)
+    energy_future: Future[dict[int, VertexEnergy]] = Future()
+    if energy:
+        energy_future.set_result(energy)
+    else:
+
+        def compute_energy() -> None:
+            try:
+                energy_future.set_result(try_measured_energy(graph) or measured_energy(graph))
+            except BaseException as exc:  # re-raised by whoever needs the data
+                energy_future.set_exception(exc)
+
+        threading.Thread(target=compute_energy, name="anytime-energy", daemon=True).start()
     state = _State(started, progress)
-    run = _Run(graph, options, interrupt, state, energy)
+    run = _Run(graph, options, interrupt, state, energy_future)
     errors: list[BaseException] = []
 
     finished: list[threading.Event] = []
@@ -1048,10 +1078,23 @@ def optimise_anytime(
 
     def search() -> None:
         run.cycle_time = run.derive_cycle(cycle_time, relax)
+        if (
+            run.cycle_time is None
+            and cycle_time is not None
+            and not run.failure.startswith("no schedule exists")
+            and not interrupt.is_set
+        ):
+            # no zone sides within the time MILP's share (none proven impossible either):
+            # the master MILP looks for a first schedule in the time left (construct)
+            run.notes.append(
+                f"no time schedule ({run.failure or 'out of time'}): the master MILP looks for one"
+            )
+            run.failure = ""
+            run.cycle_time = cycle_time
         if run.cycle_time is None or interrupt.is_set:
             return
         run.debug("cycle time derived")
-        run.master = _master(graph, run.cycle_time, energy, graph.collision_zones)
+        run.master = _master(graph, run.cycle_time, run.energy_data(), graph.collision_zones)
         run.debug("master built")
         if interrupt.is_set:
             return

@@ -170,20 +170,21 @@ def greedy_zone_sides(
     failures = 0
     methods: set[str] = set()
     while True:
-        resolutions = [*fixed, *new]
-        # greedy sides for the new zones (an LP); else the new zones' sides free (a small
-        # MILP); else every side free (the restricted time MILP)
-        attempts: list[tuple[str, dict[Resolution, int]]] = []
+        everything = [*fixed, *new]
+        # greedy sides for the earliest new zone of each pair of robots (an LP: the others
+        # may vanish once those phases wait); else every new zone with its side free (a
+        # small MILP); else every side free (the restricted time MILP)
+        attempts: list[tuple[str, list[Resolution], dict[Resolution, int]]] = []
         if outcome.schedule is None:
-            attempts.append(("greedy", {}))
+            attempts.append(("greedy", [], {}))
         else:
             if greedy:
-                last = outcome.schedule
-                guess = {res: greedy_side(restricted, last, res) for res in new}
-                attempts.append(("greedy", {**fixed, **guess}))
-            attempts.append(("new zones free", dict(fixed)))
-            attempts.append(("restricted MILP", {}))
-        for method, orders in attempts:
+                first = _earliest_per_pair(restricted, outcome.schedule, new)
+                guess = {res: greedy_side(restricted, outcome.schedule, res) for res in first}
+                attempts.append(("greedy", [*fixed, *first], {**fixed, **guess}))
+            attempts.append(("new zones free", everything, dict(fixed)))
+            attempts.append(("restricted MILP", everything, {}))
+        for method, resolutions, orders in attempts:
             seconds = deadline - time.perf_counter()
             if seconds <= 0:
                 outcome.schedule = None
@@ -213,6 +214,23 @@ def greedy_zone_sides(
         if not new:
             outcome.method = " + ".join(sorted(methods))
             return _done(outcome, graph, schedule, outcome.method, len(fixed))
+
+
+def _earliest_per_pair(
+    graph: CellGraph, schedule: Schedule, zones: list[Resolution]
+) -> list[Resolution]:
+    """Of each pair of robots, the zone whose earlier phase starts first in ``schedule``."""
+    best: dict[tuple[int, int], tuple[float, Resolution]] = {}
+    for res in zones:
+        robots = (graph.vertices[res.first].robot, graph.vertices[res.second].robot)
+        pair = (min(robots), max(robots))
+        start = min(
+            schedule.phase_interval(graph, res.first, res.first_phase)[0],
+            schedule.phase_interval(graph, res.second, res.second_phase)[0],
+        )
+        if pair not in best or start < best[pair][0]:
+            best[pair] = (start, res)
+    return [best[pair][1] for pair in sorted(best)]
 
 
 def _fastest(
