@@ -11,12 +11,14 @@ scheduling:
    vertex, and only the zones, compatible positions and links of that choice (a model a
    fifth of the size on the generated 12-robot cells).
 2. :func:`greedy_zone_sides`: the fastest schedule at the cycle time with no zones (an LP);
-   every declared zone its phases violate gets the side that needs the smaller delay (the
-   phase that starts later in the timeline waits for the other), fixed; the LP is solved
-   again with those sides, and so on until no zone is violated.  Sides once fixed stay
-   fixed, so each round is an LP.  If an LP is infeasible (the greedy sides shut out the
-   cycle time), the sides met so far are freed and the time MILP of the restricted cell
-   decides them, zones still added lazily (a small MILP, first solution).
+   of the declared zones its phases violate, the earliest of each pair of robots gets the
+   side that needs the shorter wait (:func:`greedy_side`: the phase that starts later
+   waits for the other), fixed; the LP is solved again with those sides, and so on until
+   no zone is violated.  Sides once fixed stay fixed, so each round is an LP.  If an LP is
+   infeasible (the greedy sides shut out the cycle time), the time MILP of the restricted
+   cell with all its zones at once, sides free, gives its first solution instead.  (Its
+   zones added lazily instead took longer on the 12-robot cells: the MILP rounds add up,
+   and with the sides found so far kept, the new ones were mostly infeasible.)
 
 The schedule returned satisfies every declared zone of the full cell that its choices
 make active (checked with :func:`~robocell_cli.schedule.timeline.zones_too_close` on the
@@ -32,7 +34,7 @@ from typing import Any
 
 from robocell_cli.cell.graph import CellGraph, Resolution, build_graph
 from robocell_cli.cell.model import Cell
-from robocell_cli.milp.build import BuiltModel, build_time_milp
+from robocell_cli.milp.build import build_time_milp
 from robocell_cli.milp.extract import read_schedule
 from robocell_cli.milp.model import LinearModel
 from robocell_cli.milp.result import SolveResult
@@ -164,56 +166,46 @@ def greedy_zone_sides(
     """
     restricted = restrict_to_choices(graph, choices)
     outcome = GreedyOutcome(None, restricted)
-    fixed: dict[Resolution, int] = {}  # sides decided
-    new: list[Resolution] = []  # zones met in the last schedule, sides not yet decided
-    greedy = True  # greedy sides are tried until they have failed twice
-    failures = 0
-    methods: set[str] = set()
+    fixed: dict[Resolution, int] = {}  # sides decided (zones met so far)
+    schedule: Schedule | None = None
+    new: list[Resolution] = []  # zones the last schedule violates
     while True:
-        everything = [*fixed, *new]
-        # greedy sides for the earliest new zone of each pair of robots (an LP: the others
-        # may vanish once those phases wait); else every new zone with its side free (a
-        # small MILP); else every side free (the restricted time MILP)
-        attempts: list[tuple[str, list[Resolution], dict[Resolution, int]]] = []
-        if outcome.schedule is None:
-            attempts.append(("greedy", [], {}))
-        else:
-            if greedy:
-                first = _earliest_per_pair(restricted, outcome.schedule, new)
-                guess = {res: greedy_side(restricted, outcome.schedule, res) for res in first}
-                attempts.append(("greedy", [*fixed, *first], {**fixed, **guess}))
-            attempts.append(("new zones free", everything, dict(fixed)))
-            attempts.append(("restricted MILP", everything, {}))
-        for method, resolutions, orders in attempts:
-            seconds = deadline - time.perf_counter()
-            if seconds <= 0:
-                outcome.schedule = None
-                outcome.notes.append(f"zone sides of the default choices: out of time ({method})")
-                return outcome
-            result, built, schedule = _fastest(
-                restricted, cycle_time, resolutions, orders, solve, seconds
-            )
-            outcome.rounds += 1
-            if schedule is not None:
-                break
-            outcome.notes.append(
-                f"zone sides ({method}, {len(orders)} of {len(resolutions)} fixed): "
-                f"{result.status.value}"
-            )
-            if method == "greedy":
-                failures += 1
-                greedy = failures < 2
-        else:
-            outcome.schedule = None
+        # greedy sides for the earliest violated zone of each pair of robots (an LP: the
+        # others may vanish once those phases wait)
+        orders = dict(fixed)
+        if schedule is not None:
+            for res in _earliest_per_pair(restricted, schedule, new):
+                orders[res] = greedy_side(restricted, schedule, res)
+        seconds = deadline - time.perf_counter()
+        if seconds <= 0:
+            outcome.notes.append("greedy zone sides: out of time")
             return outcome
-        methods.add(method)
-        # the sides of every zone so far, as this solution has them
-        fixed = {res: round(result.values[built.variables.order[res].index]) for res in resolutions}
-        outcome.schedule = schedule
+        result, found = _fastest(restricted, cycle_time, list(orders), orders, solve, seconds)
+        outcome.rounds += 1
+        if found is None:
+            outcome.notes.append(
+                f"greedy zone sides: the LP with {len(orders)} sides fixed is "
+                f"{result.status.value}; the restricted time MILP decides every side"
+            )
+            break
+        schedule, fixed = found, orders
         new = zones_too_close(restricted, schedule, fixed.keys())
         if not new:
-            outcome.method = " + ".join(sorted(methods))
-            return _done(outcome, graph, schedule, outcome.method, len(fixed))
+            return _done(outcome, graph, schedule, "greedy", len(fixed))
+    # every zone of the restricted cell at once, sides free: its first solution
+    zones = [z.normalised() for z in restricted.collision_zones]
+    seconds = deadline - time.perf_counter()
+    if seconds <= 0:
+        outcome.notes.append("restricted time MILP: out of time")
+        return outcome
+    result, found = _fastest(restricted, cycle_time, zones, {}, solve, seconds)
+    outcome.rounds += 1
+    if found is None:
+        outcome.notes.append(
+            f"restricted time MILP with all {len(zones)} zones: {result.status.value}"
+        )
+        return outcome
+    return _done(outcome, graph, found, "restricted MILP", len(zones))
 
 
 def _earliest_per_pair(
@@ -240,7 +232,7 @@ def _fastest(
     orders: Mapping[Resolution, int],
     solve: SolveFunction,
     seconds: float,
-) -> tuple[SolveResult, BuiltModel, Schedule | None]:
+) -> tuple[SolveResult, Schedule | None]:
     """The fastest schedule at the cycle time with ``orders`` fixed (first solution)."""
     built = build_time_milp(graph, resolutions)
     tau = 1.0 / cycle_time
@@ -251,8 +243,8 @@ def _fastest(
     # any schedule will do when integers are left (relative gap 1); the LP is solved exactly
     result = solve(model, seconds, 1.0)
     if not result.status.has_solution:
-        return result, built, None
-    return result, built, read_schedule(built, graph, result, None)
+        return result, None
+    return result, read_schedule(built, graph, result, None)
 
 
 def _done(
@@ -265,6 +257,6 @@ def _done(
     outcome.schedule, outcome.method = schedule, method
     outcome.notes.append(
         f"first schedule: the default choices with {method} zone sides "
-        f"({zones} zones met lazily, {outcome.rounds} solves)"
+        f"({zones} zones, {outcome.rounds} solves)"
     )
     return outcome

@@ -109,20 +109,45 @@ def test_restriction_keeps_the_chosen_alternatives_and_their_zones() -> None:
     assert len(restricted.collision_zones) == expected
 
 
+def _solve(model: LinearModel, seconds: float, gap: float) -> SolveResult:
+    return get_backend("scip").solve(model, SolveOptions(time_limit=seconds, relative_gap=gap))
+
+
 @pytest.mark.parametrize("seed", [1, 2, 3])
 def test_greedy_schedule_passes_the_checker(seed: int) -> None:
     """At the cell's cycle time, with the default choices, the greedy construction gives a
     schedule that the independent checker accepts against every declared zone of the full
-    cell (the zones of alternatives not chosen do not apply)."""
+    cell (the zones of alternatives not chosen do not apply).  On seed 2 the zone-free
+    timeline violates zones, so greedy sides are fixed (a second LP round)."""
     graph, choices, cycle = _cell_and_choices(seed)
-    backend = get_backend("scip")
+    outcome = greedy_zone_sides(graph, cycle, choices, _solve, time.perf_counter() + 60.0)
+    assert outcome.method == "greedy", outcome.notes
+    if seed == 2:
+        assert outcome.rounds >= 2
+    _assert_valid(graph, choices, cycle, outcome.schedule)
 
-    def solve(model: LinearModel, seconds: float, gap: float) -> SolveResult:
-        return backend.solve(model, SolveOptions(time_limit=seconds, relative_gap=gap))
 
-    outcome = greedy_zone_sides(graph, cycle, choices, solve, time.perf_counter() + 60.0)
-    schedule = outcome.schedule
-    assert schedule is not None, outcome.notes
+def test_fallback_when_the_greedy_sides_are_infeasible(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A side of 10**6 cycles cannot hold (the second row of the disjunction needs the
+    second phase to end before the first's next occurrence): the LP is infeasible and the
+    restricted time MILP decides the sides; its schedule passes the checker too."""
+    import robocell_cli.solve.greedy as greedy
+
+    monkeypatch.setattr(greedy, "greedy_side", lambda graph, schedule, res: 10**6)
+    graph, choices, cycle = _cell_and_choices(2)
+    outcome = greedy_zone_sides(graph, cycle, choices, _solve, time.perf_counter() + 60.0)
+    assert outcome.method == "restricted MILP", outcome.notes
+    assert any("infeasible" in note for note in outcome.notes)
+    _assert_valid(graph, choices, cycle, outcome.schedule)
+
+
+def _assert_valid(
+    graph: CellGraph,
+    choices: dict[tuple[str, int, int], float],
+    cycle: float,
+    schedule: Schedule | None,
+) -> None:
+    assert schedule is not None
     assert schedule.cycle_time == pytest.approx(cycle, rel=1e-9)
     report = check_schedule(graph.cell, schedule, graph.collision_zones, graph=graph)
     assert report.ok, report.violations
