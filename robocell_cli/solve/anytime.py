@@ -10,11 +10,15 @@ whole by ``AnytimeOptions.time_limit`` s:
    zone (:func:`~robocell_cli.milp.build.build_energy_milp`).  Every later solve is this
    model with some integer variables fixed by bounds, so one value vector (the incumbent)
    serves as the hint of every solve.
-   With alternatives and a given cycle time the time MILP first runs with the *default
+   With alternatives and a given cycle time the first schedule keeps the *default
    choices* fixed (:func:`default_choices`: each robot's listed order, first or fastest
-   positions and paths), so that only its zone sides are left to decide: the first
-   schedule comes quickly, and the search frees the alternatives neighbourhood by
-   neighbourhood.  If the default choices have no schedule, the time MILP chooses.
+   positions and paths), so that only its zone sides are left to decide, and decides them
+   greedily on the cell restricted to those choices
+   (:func:`~robocell_cli.solve.greedy.greedy_zone_sides`; the restricted time MILP where
+   greedy sides fail): the first schedule comes quickly, and the search frees the
+   alternatives neighbourhood by neighbourhood.  If the default choices have no schedule,
+   the time MILP chooses; if none comes within its share of the time, the master MILP
+   looks for a first schedule.  The energy data is computed in a thread meanwhile.
 3. **Construction.**  The zone sides (order variables x_k) and every other integer variable
    that the time MILP shares by name (alternative selections, when present) are read from
    the time-optimal schedule (a *time-optimal relaxation* of the energy problem); the master
@@ -28,8 +32,9 @@ whole by ``AnytimeOptions.time_limit`` s:
    (checked on the master's own rows), and the sub-MILP is solved again.  Improvements are
    accepted only after the independent checker passes them against every declared zone.
    The neighbourhood grows after a solve proven optimal and shrinks after one cut short.
-5. **Bound.**  With two threads the full master runs alongside, in its own thread (MathOpt
-   releases the GIL while solving), and reports its bound (and incumbent) as they change.
+5. **Bound.**  With two threads the full master runs alongside from the end of the
+   construction, in its own thread (MathOpt releases the GIL while solving), hinted with
+   the construction's schedule, and reports its bound (and incumbent) as they change.
    With one thread the LP relaxation gives the first bound, and the full master, hinted
    with the incumbent, gets the second half of the remaining time.
 

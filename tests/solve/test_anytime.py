@@ -244,3 +244,21 @@ def test_alternatives_search_every_incumbent_checked() -> None:
         energies.append(result.energy)
     assert all(b <= a * (1 + 1e-12) for a, b in itertools.pairwise(energies))
     assert energies[-1] == pytest.approx(exact.energy.milp, rel=ENERGY_RTOL)
+
+
+def test_missing_energy_data_is_raised_from_its_thread() -> None:
+    """The energy data is computed in a thread alongside the greedy zone sides: a cell
+    without energy profiles still ends the run with ``EnergyDataError`` (in the caller's
+    thread, as before), not with a schedule or a timeout."""
+    from robocell_cli.errors import EnergyDataError
+
+    cell = generate_cell(ALTERNATIVES, 1)
+    data = cell.model_dump(by_alias=True, exclude_none=True)
+    for robot in data["robots"]:
+        for vertex in robot["vertices"]:
+            for path in vertex.get("paths", []):
+                path.pop("energy_profile", None)
+    stripped = Cell.model_validate(data)
+    graph = build_graph(stripped)
+    with pytest.raises(EnergyDataError):
+        optimise_anytime(graph, cell.cycle_time, None, AnytimeOptions(time_limit=30.0))
