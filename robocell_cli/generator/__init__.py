@@ -18,7 +18,13 @@ end only after the put robot left the table (height 0), and the next put only af
 taking robot left it (height 1); the table's positions are paired (compatible positions).
 Collision zones join random positions/paths of neighbouring robots.  The production cycle
 time is a dilatation factor times the shortest cycle of the default choice (solved
-exactly by the time MILP, so it is feasible by construction).
+exactly by the time MILP), or, where the default choice has no collision-free schedule at
+that longer cycle time, a shorter one at which it has (:func:`_feasible_cycle`).  (Feasibility
+is not monotone in the cycle time: the hand-overs tie neighbouring robots' activities
+together within bounded stays, so the only slack of a robot is its wait at home, and a zone
+whose phases could be ordered across the cycle boundary at a short cycle time may be
+impossible to order at a longer one.  On the 12-robot set this happens for seed 2 (the
+default choice has no schedule at any cycle time from the dilated one on).)
 
 All randomness comes from one ``random.Random(seed)``: the same parameters and seed give
 the same cell.
@@ -31,12 +37,16 @@ import random
 from dataclasses import dataclass, replace
 from typing import Any
 
-from robocell_cli.cell.graph import build_graph
+from robocell_cli.cell.graph import CellGraph, build_graph
 from robocell_cli.cell.model import Cell
 from robocell_cli.milp.backends import SolveOptions
-from robocell_cli.solve.optimise import optimise_time
+from robocell_cli.solve.optimise import fastest_at_cycle, optimise_time
 
 Range = tuple[float, float]
+
+_EXACT = SolveOptions(time_limit=None, threads=1)
+"""The generator's solves: no time limit (a limit would make the cell depend on the
+machine's load), one thread (deterministic)."""
 
 
 @dataclass(frozen=True)
@@ -65,7 +75,8 @@ class GeneratorParameters:
     collisions
         Number of collision zones (integer range).
     dilatation
-        Cycle time = dilatation * the default choice's shortest cycle.
+        Cycle time = dilatation * the default choice's shortest cycle (less where the
+        default choice cannot run at that: :func:`_feasible_cycle`).
     idle_modes
         How many of the power modes after motors on each robot has (integer range).
     """
@@ -283,8 +294,9 @@ def generate_cell(
         "compatible_positions": compatible,
     }
     cell = Cell.model_validate(data)
-    fastest = _default_choice_cycle(data, solver)
-    cycle = round(fastest * _uniform(rng, params.dilatation), 6)
+    fixed = _default_choice_graph(data)
+    fastest = _shortest_cycle(fixed, solver, data["name"])
+    cycle = _feasible_cycle(fixed, fastest, _uniform(rng, params.dilatation), solver)
     return cell.model_copy(update={"cycle_time": cycle})
 
 
@@ -326,8 +338,9 @@ def _zones(robots: list[dict[str, Any]], rng: random.Random, count: int) -> list
     return zones
 
 
-def _default_choice_cycle(data: dict[str, Any], solver: str) -> float:
-    """Shortest cycle (s) with every robot in its default order at its first positions."""
+def _default_choice_graph(data: dict[str, Any]) -> CellGraph:
+    """The cell with every robot in its default order at its first positions (and the
+    zones, links and compatible positions of that choice only)."""
     robots = []
     for robot in data["robots"]:
         vs = []
@@ -359,13 +372,33 @@ def _default_choice_cycle(data: dict[str, Any], solver: str) -> float:
     fixed = Cell.model_validate(
         {**data, "robots": robots, "collision_zones": zones, "compatible_positions": compatible}
     )
-    graph = build_graph(fixed)
-    outcome = optimise_time(
-        graph, graph.collision_zones, solver=solver, options=SolveOptions(threads=1)
-    )
+    return build_graph(fixed)
+
+
+def _shortest_cycle(graph: CellGraph, solver: str, name: str) -> float:
+    """Shortest collision-free cycle (s) of a graph with every zone, by the time MILP."""
+    outcome = optimise_time(graph, graph.collision_zones, solver=solver, options=_EXACT)
     if outcome.cycle_time is None or not outcome.status.has_solution:
-        raise RuntimeError(f"the default choice of {data['name']!r} has no schedule")
+        raise RuntimeError(f"the default choice of {name!r} has no schedule")
     return float(outcome.cycle_time)
+
+
+def _feasible_cycle(graph: CellGraph, fastest: float, dilatation: float, solver: str) -> float:
+    """The cycle time, s: ``fastest * dilatation`` if ``graph`` has a collision-free schedule
+    at it, else the first with one of ``fastest * (1 + (dilatation - 1) / 2**k)`` for
+    k = 1..4, else ``fastest`` (the shortest cycle, which has one); each rounded to the
+    microsecond.  Each try is a time MILP at a fixed cycle time stopped at its first
+    solution (or its proof of infeasibility), without a time limit, so the result does not
+    depend on the machine.
+    """
+    options = replace(_EXACT, relative_gap=1.0)  # any schedule will do
+    factors = [dilatation, *(1.0 + (dilatation - 1.0) / 2**k for k in range(1, 5))]
+    for factor in factors:
+        cycle = round(fastest * factor, 6)
+        found = fastest_at_cycle(graph, cycle, graph.collision_zones, solver, options)
+        if found.status.has_solution:
+            return cycle
+    return fastest
 
 
 def small(robots: int = 5) -> GeneratorParameters:

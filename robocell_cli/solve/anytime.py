@@ -10,11 +10,15 @@ whole by ``AnytimeOptions.time_limit`` s:
    zone (:func:`~robocell_cli.milp.build.build_energy_milp`).  Every later solve is this
    model with some integer variables fixed by bounds, so one value vector (the incumbent)
    serves as the hint of every solve.
-   With alternatives and a given cycle time the time MILP first runs with the *default
+   With alternatives and a given cycle time the first schedule keeps the *default
    choices* fixed (:func:`default_choices`: each robot's listed order, first or fastest
-   positions and paths), so that only its zone sides are left to decide: the first
-   schedule comes quickly, and the search frees the alternatives neighbourhood by
-   neighbourhood.  If the default choices have no schedule, the time MILP chooses.
+   positions and paths), so that only its zone sides are left to decide, and decides them
+   greedily on the cell restricted to those choices
+   (:func:`~robocell_cli.solve.greedy.greedy_zone_sides`; the restricted time MILP where
+   greedy sides fail): the first schedule comes quickly, and the search frees the
+   alternatives neighbourhood by neighbourhood.  If the default choices have no schedule,
+   the time MILP chooses; if none comes within its share of the time, the master MILP
+   looks for a first schedule.  The energy data is computed in a thread meanwhile.
 3. **Construction.**  The zone sides (order variables x_k) and every other integer variable
    that the time MILP shares by name (alternative selections, when present) are read from
    the time-optimal schedule (a *time-optimal relaxation* of the energy problem); the master
@@ -28,8 +32,9 @@ whole by ``AnytimeOptions.time_limit`` s:
    (checked on the master's own rows), and the sub-MILP is solved again.  Improvements are
    accepted only after the independent checker passes them against every declared zone.
    The neighbourhood grows after a solve proven optimal and shrinks after one cut short.
-5. **Bound.**  With two threads the full master runs alongside, in its own thread (MathOpt
-   releases the GIL while solving), and reports its bound (and incumbent) as they change.
+5. **Bound.**  With two threads the full master runs alongside from the end of the
+   construction, in its own thread (MathOpt releases the GIL while solving), hinted with
+   the construction's schedule, and reports its bound (and incumbent) as they change.
    With one thread the LP relaxation gives the first bound, and the full master, hinted
    with the incumbent, gets the second half of the remaining time.
 
@@ -54,6 +59,7 @@ import threading
 import time
 from collections import defaultdict
 from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import Future
 from dataclasses import dataclass, field, replace
 
 from robocell_cli.cell.graph import CellGraph, GraphPath, Resolution
@@ -88,6 +94,7 @@ from robocell_cli.schedule.timeline import (
     zones_too_close,
 )
 from robocell_cli.solve.checker import check_schedule
+from robocell_cli.solve.greedy import greedy_zone_sides
 from robocell_cli.solve.optimise import fastest_at_cycle, optimise_time, relaxed
 from robocell_cli.solve.result import EnergyFigures, Result
 
@@ -430,7 +437,8 @@ class _State:
 
     def raise_bound(self, bound: float, source: str) -> None:
         with self.lock:
-            if math.isnan(bound) or (self.bound is not None and bound <= self.bound):
+            # a solve cut short before its first LP reports -inf: no bound yet
+            if not math.isfinite(bound) or (self.bound is not None and bound <= self.bound):
                 return
             if self.energy is not None:
                 bound = min(bound, self.energy)
@@ -546,11 +554,12 @@ class _Run:
         options: AnytimeOptions,
         interrupt: Interrupt,
         state: _State,
-        energy: dict[int, VertexEnergy] | None = None,
+        energy: Future[dict[int, VertexEnergy]],
     ) -> None:
         self.graph = graph
-        self.energy = None if energy is None else EnergyModel("measured", energy)
-        """The energy data, computed once (it takes seconds on large cells)."""
+        self._energy = energy
+        """The energy data, computed once (it takes seconds on large cells), in a thread of
+        its own while the first zone sides are decided, which need no energies."""
         self.options = options
         self.interrupt = interrupt
         self.state = state
@@ -567,9 +576,24 @@ class _Run:
         self.full_result: SolveResult | None = None
         self.time_schedule: Schedule | None = None
         self.time_values: dict[str, float] = {}
+        self.fixed_choices: dict[tuple[str, int, int], float] | None = None
+        """The alternatives of the first schedule when the greedy construction made it."""
         self.failure = ""
 
     # ---- helpers
+
+    def energy_data(self) -> dict[int, VertexEnergy]:
+        """The energy data (waits for it; re-raises an error computing it)."""
+        return self._energy.result()
+
+    @property
+    def energy(self) -> EnergyModel:
+        return EnergyModel("measured", self.energy_data())
+
+    def energy_failed(self) -> None:
+        """Re-raise at once an error of the energy computation, if it has failed."""
+        if self._energy.done() and self._energy.exception() is not None:
+            self._energy.result()
 
     def debug(self, what: str) -> None:
         _log.debug("%.2f s: %s", time.perf_counter() - self.state.started, what)
@@ -610,6 +634,23 @@ class _Run:
         # positions): only the zone sides are left to the time MILP, which makes the first
         # schedule quick; the search frees the choices later, neighbourhood by neighbourhood
         choices = default_choices(graph) if cycle is not None and graph.has_alternatives else None
+        if cycle is not None and choices is not None:
+            # their zone sides decided greedily on the cell restricted to them (solve/greedy.py)
+            greedy = greedy_zone_sides(
+                graph,
+                cycle,
+                choices,
+                self._greedy_solve,
+                budget,
+            )
+            self.notes.extend(greedy.notes)
+            if greedy.schedule is not None:
+                self.time_schedule = greedy.schedule
+                self.fixed_choices = choices
+                return cycle
+            # the restricted time MILP is the default choices' time MILP: none at this cycle
+            # time (or none found in time); the time MILP chooses the alternatives
+            choices = None
         while not self.interrupt.is_set:
             _log.debug("time loop: %d zones", len(resolutions))
             seconds = budget - time.perf_counter()
@@ -677,12 +718,23 @@ class _Run:
             resolutions.extend(new)
         return None
 
+    def _greedy_solve(self, model: LinearModel, seconds: float, gap: float) -> SolveResult:
+        self.energy_failed()  # missing energy data ends the run now, not after the sides
+        return self.solve(model, seconds, SolveHooks(), gap)
+
     # ---- 3. construction
 
     def construct(self) -> None:
         master = self.master
         assert master is not None
         model = master.built.model
+        if self.fixed_choices is not None and master.built.variables.choices is not None:
+            # the greedy schedule's alternatives, by the master's names (as the time MILP's)
+            self.time_values = {
+                model.variables[var.index].name: self.fixed_choices[key]
+                for key, var in master.built.variables.choices.binaries.items()
+                if key in self.fixed_choices
+            }
         bounds: dict[int, tuple[float, float]] = {}
         choices = master.built.variables.choices
         # the alternatives' idle modes at their base mode (A13), like the motors-on picks
@@ -888,13 +940,20 @@ class _Run:
                     spec = model.variables[k]
                     value = min(max(incumbent[k], spec.lb), spec.ub)
                     bounds[k] = (value, value)
+        # rows whose every variable is fixed are constants that the incumbent satisfies:
+        # left out, they cost the solver nothing to translate (most rows of a robot or pair
+        # neighbourhood on a 12-robot cell)
+        fixed = {k for k, (lo, hi) in bounds.items() if lo == hi}
+        constant = {
+            r for r, row in enumerate(model.constraints) if all(k in fixed for k in row.terms)
+        }
         # lazy: a free zone whose rows hold with slack for both of its orders in the
         # incumbent is left out (its rows dropped) until a sub-solution violates it
         lazy = {k for k in free if k in master.zone_of and self._far(k, incumbent)}
         sub = model
         while True:
-            if lazy:
-                dropped = {r for k in lazy for r in master.rows_of.get(k, ())}
+            dropped = constant | {r for k in lazy for r in master.rows_of.get(k, ())}
+            if dropped:
                 sub = replace(
                     model,
                     constraints=[c for r, c in enumerate(model.constraints) if r not in dropped],
@@ -989,9 +1048,20 @@ def optimise_anytime(
         raise ValueError(f"time limit must be positive, got {options.time_limit}")
     started = time.perf_counter()
     interrupt = interrupt or Interrupt()
-    energy = energy or try_measured_energy(graph) or measured_energy(graph)
+    energy_future: Future[dict[int, VertexEnergy]] = Future()
+    if energy:
+        energy_future.set_result(energy)
+    else:
+
+        def compute_energy() -> None:
+            try:
+                energy_future.set_result(try_measured_energy(graph) or measured_energy(graph))
+            except BaseException as exc:  # re-raised by whoever needs the data
+                energy_future.set_exception(exc)
+
+        threading.Thread(target=compute_energy, name="anytime-energy", daemon=True).start()
     state = _State(started, progress)
-    run = _Run(graph, options, interrupt, state, energy)
+    run = _Run(graph, options, interrupt, state, energy_future)
     errors: list[BaseException] = []
 
     finished: list[threading.Event] = []
@@ -1013,21 +1083,38 @@ def optimise_anytime(
 
     def search() -> None:
         run.cycle_time = run.derive_cycle(cycle_time, relax)
+        if (
+            run.cycle_time is None
+            and cycle_time is not None
+            and not run.failure.startswith("no schedule exists")
+            and not interrupt.is_set
+        ):
+            # no zone sides within the time MILP's share (none proven impossible either):
+            # the master MILP looks for a first schedule in the time left (construct)
+            run.notes.append(
+                f"no time schedule ({run.failure or 'out of time'}): the master MILP looks for one"
+            )
+            run.failure = ""
+            run.cycle_time = cycle_time
         if run.cycle_time is None or interrupt.is_set:
             return
         run.debug("cycle time derived")
-        run.master = _master(graph, run.cycle_time, energy, graph.collision_zones)
+        run.master = _master(graph, run.cycle_time, run.energy_data(), graph.collision_zones)
         run.debug("master built")
         if interrupt.is_set:
             return
-        if options.threads >= 2 and options.full_milp:
+        run.construct()
+        run.debug("constructed")
+        # the bound thread starts after the construction: translating the full master for
+        # the solver is Python work, and while it held the GIL the construction's own
+        # translation waited (seconds on 12-robot cells)
+        if options.threads >= 2 and options.full_milp and not interrupt.is_set:
             threading.Thread(
-                target=guarded(lambda: run.full_solve(run.remaining(), None)),
+                # hinted with the construction's schedule, when there is one
+                target=guarded(lambda: run.full_solve(run.remaining(), state.values)),
                 name="anytime-bound",
                 daemon=True,
             ).start()
-        run.construct()
-        run.debug("constructed")
         if state.values is None:
             return
         if options.threads >= 2 and options.full_milp:
