@@ -355,9 +355,7 @@ def run_anytime_command(
         problems += [f"checker: {v}" for v in outcome.check.violations]
     elif simulation is not None and simulation.collisions:
         shown = ", ".join(
-            f"{c.first}:{c.first_phase} x {c.second}:{c.second_phase} on "
-            f"[{c.start:.6g}, {c.end:.6g}] s"
-            for c in simulation.collisions[:3]
+            f"{c.pair_label()} on [{c.start:.6g}, {c.end:.6g}] s" for c in simulation.collisions[:3]
         )
         more = len(simulation.collisions) - 3
         problems.append(

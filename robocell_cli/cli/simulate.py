@@ -117,7 +117,6 @@ def simulate(
     )
     for c in outcome.collisions:
         stdout.print(
-            f"  collision {c.first}:{c.first_phase} x {c.second}:{c.second_phase} "
-            f"during [{c.start:.3f}, {c.end:.3f}] s",
+            f"  collision {c.pair_label()} during [{c.start:.3f}, {c.end:.3f}] s",
             markup=False,
         )

@@ -40,7 +40,7 @@ from robocell_cli.milp.model import LinearModel
 from robocell_cli.milp.result import SolveResult
 from robocell_cli.schedule import Schedule
 from robocell_cli.schedule.timeline import separating_shifts, time_tolerance, zones_too_close
-from robocell_cli.solve.optimise import _fastest_model
+from robocell_cli.solve.optimise import fastest_model
 
 Choices = Mapping[tuple[str, int, int], float]
 """(kind, graph vertex, index) -> 0 or 1, for every position x_iq and path y_it."""
@@ -236,7 +236,7 @@ def _fastest(
     """The fastest schedule at the cycle time with ``orders`` fixed (first solution)."""
     built = build_time_milp(graph, resolutions)
     tau = 1.0 / cycle_time
-    model = _fastest_model(built, tau, tau)
+    model = fastest_model(built, tau, tau)
     for res, side in orders.items():
         k = built.variables.order[res].index
         model.variables[k] = replace(model.variables[k], lb=float(side), ub=float(side))

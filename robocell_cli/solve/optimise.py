@@ -142,7 +142,7 @@ def optimise_time(
     return finish(result)
 
 
-def _fastest_model(built: BuiltModel, tau_lb: float, tau_ub: float) -> LinearModel:
+def fastest_model(built: BuiltModel, tau_lb: float, tau_ub: float) -> LinearModel:
     """The time MILP with tau in [tau_lb, tau_ub]: shortest movements, then earliest starts."""
     tau = built.frame.tau
     assert tau is not None
@@ -177,7 +177,7 @@ def _fastest_at_optimum(
     assert built.frame.tau is not None
     spec = built.model.variables[built.frame.tau.index]
     tau_star = first.values[built.frame.tau.index]
-    fastest = _fastest_model(built, min(tau_star, spec.ub), spec.ub)
+    fastest = fastest_model(built, min(tau_star, spec.ub), spec.ub)
     second = _solve(backend, fastest, options, graph, finish)
     if not second.status.has_solution:
         return None
@@ -212,7 +212,7 @@ def fastest_at_cycle(
     resolutions = tuple(resolutions)
     built = build_time_milp(graph, resolutions)
     tau = 1.0 / cycle_time
-    model = _fastest_model(built, tau, tau)
+    model = fastest_model(built, tau, tau)
     binaries = built.variables.choices.binaries if built.variables.choices is not None else {}
     for key, value in (choices or {}).items():
         if key in binaries:

@@ -58,7 +58,7 @@ class Iteration:
     """Energy samples the refinement added after this solve (solve.loop.refine_energy)."""
     cuts_replaced: int = 0
     """Earlier cuts the new ones replace: fractional cuts merged into a wider one or into
-    their pair's whole-phase cut (solve.loop.learn_cut); the cuts in force after this
+    their pair's whole-phase cut (solve.cuts.learn_cut); the cuts in force after this
     iteration are those before plus ``cuts_added`` less ``cuts_replaced``."""
     prediction_gap: float | None = None
     """(simulated - MILP) / MILP energy of this solve's schedule (energy refinement)."""

@@ -64,6 +64,10 @@ class Collision:
     start: float
     end: float
 
+    def pair_label(self) -> str:
+        """``B2:M x C2:W``, the two phases in contact."""
+        return f"{self.first}:{self.first_phase} x {self.second}:{self.second_phase}"
+
     def key(self) -> tuple[str, str, str, str]:
         """Order-independent identity of the pair of phases."""
         a, b = (self.first, self.first_phase), (self.second, self.second_phase)

@@ -31,13 +31,8 @@ from robocell_cli.physics.robots import preset
 from robocell_cli.schedule import Schedule
 from robocell_cli.simulators.replay import ReplaySimulator
 from robocell_cli.solve.checker import check_schedule
-from robocell_cli.solve.loop import (
-    CONTACT_MARGIN,
-    MAX_CUTS_PER_PAIR,
-    contact_window,
-    learn_cut,
-    run_loop,
-)
+from robocell_cli.solve.cuts import CONTACT_MARGIN, MAX_CUTS_PER_PAIR, contact_window, learn_cut
+from robocell_cli.solve.loop import run_loop
 from robocell_cli.solve.optimise import optimise_energy, optimise_time
 from robocell_cli.solve.simulator import Collision, SimulationResult
 from tests.milp.helpers import cell, graph, vertex
