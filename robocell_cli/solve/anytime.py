@@ -83,7 +83,7 @@ from robocell_cli.milp.backends import (
 )
 from robocell_cli.milp.build import BuiltModel, build_energy_milp, build_time_milp
 from robocell_cli.milp.extract import read_schedule
-from robocell_cli.milp.model import LinearModel
+from robocell_cli.milp.model import Expr, LinearModel
 from robocell_cli.milp.result import SolveResult, SolveStatus
 from robocell_cli.schedule import Schedule
 from robocell_cli.schedule.energy import total_energy
@@ -135,6 +135,10 @@ class AnytimeOptions:
         Wall-clock cap per neighbourhood, s (a safety net; the node limit normally binds).
     initial_free
         Integer variables freed by the first neighbourhood; adapted as the search goes.
+    max_free
+        Integer variables a neighbourhood frees at most (a deterministic cap on its size:
+        beyond a few hundred integers a sub-MILP of a large cell runs into its time cap
+        rather than its node limit; a model with no more integers can be freed whole).
     full_milp
         Whether the full MILP runs for the bound (else the LP relaxation's bound only, and
         the search has the whole time; for studying the search alone).
@@ -149,6 +153,7 @@ class AnytimeOptions:
     node_limit: int = 2000
     neighbourhood_seconds: float = 20.0
     initial_free: int = 40
+    max_free: int = 500
     full_milp: bool = True
 
 
@@ -261,6 +266,10 @@ class _Master:
     """Idle-mode pick binary -> whether it is the motors-on mode (the construction's)."""
     robot_vars: dict[int, list[int]]
     """Robot -> the indices of its vertices' continuous variables (s, dn, dm, dw, dc, E)."""
+    rows_by_var: list[list[int]]
+    """Variable -> the rows it appears in (every variable)."""
+    auxiliary: frozenset[int]
+    """Continuous variables that are not a vertex's (path parts, idle times, stays, ...)."""
 
 
 def _master(
@@ -295,17 +304,18 @@ def _master(
                 vertex_of[var.index] = i
                 robot_vars[graph.vertices[i].robot].append(var.index)
     integers = [k for k, spec in enumerate(model.variables) if spec.integer]
-    rows_of: dict[int, list[int]] = defaultdict(list)
+    rows_by_var: list[list[int]] = [[] for _ in model.variables]
     for r, row in enumerate(model.constraints):
         for k in row.terms:
-            if k not in vertex_of:  # integers and auxiliary continuous variables
-                rows_of[k].append(r)
+            rows_by_var[k].append(r)
+    # integers and auxiliary continuous variables
+    rows_of = {k: rows for k, rows in enumerate(rows_by_var) if rows and k not in vertex_of}
     integer_set = set(integers)
     vertices_of: dict[int, frozenset[int]] = {}
     for k in integers:
         found: set[int] = set()
         auxiliary: set[int] = set()
-        for r in rows_of[k]:
+        for r in rows_of.get(k, ()):
             for v in model.constraints[r].terms:
                 if v in vertex_of:
                     found.add(vertex_of[v])
@@ -313,7 +323,7 @@ def _master(
                     auxiliary.add(v)
         if not found:  # e.g. an idle pick: pick -> time in the mode -> the vertex's waits
             for u in auxiliary:
-                for r in rows_of[u]:
+                for r in rows_of.get(u, ()):
                     found.update(vertex_of[v] for v in model.constraints[r].terms if v in vertex_of)
         vertices_of[k] = frozenset(found)
     zone_of = {var.index: res for res, var in built.variables.order.items()}
@@ -326,10 +336,14 @@ def _master(
         energy,
         integers,
         vertices_of,
-        dict(rows_of),
+        rows_of,
         zone_of,
         idle_pick,
         dict(robot_vars),
+        rows_by_var,
+        frozenset(
+            k for k, spec in enumerate(model.variables) if not spec.integer and k not in vertex_of
+        ),
     )
 
 
@@ -393,6 +407,73 @@ def _repairable(master: _Master, k: int, values: list[float]) -> bool:
             return True
     values[k] = original
     return False
+
+
+def _neighbourhood_model(
+    master: _Master,
+    incumbent: Sequence[float],
+    free: set[int],
+    moving: frozenset[int] | None,
+    dropped: set[int],
+) -> tuple[LinearModel, list[int]]:
+    """The master with every variable but a neighbourhood's fixed at the incumbent's values.
+
+    Free are the integer variables ``free``, the vertex variables of the robots ``moving``
+    (of every robot when ``None``), and every auxiliary continuous variable that a row joins
+    to a free one, directly or through other auxiliaries (a path's movement and energy, an
+    idle mode's time).  The model has only the free variables as columns: a fixed
+    variable's terms move into its rows' bounds and the objective's constant, and a row
+    without a free variable (which the incumbent satisfies) is left out, as are the rows
+    ``dropped`` (the lazy zones').  So the objective is the master's, and a solution with
+    the incumbent's other values is a solution of the master (up to the dropped rows).
+
+    Returns the model and the master's index of each of its columns.
+    """
+    model = master.built.model
+    rows_by_var = master.rows_by_var
+    columns_set = set(free)
+    if moving is None:
+        columns_set.update(k for ks in master.robot_vars.values() for k in ks)
+    else:
+        for robot in moving:
+            columns_set.update(master.robot_vars.get(robot, ()))
+    frontier = list(columns_set)
+    auxiliary = master.auxiliary
+    while frontier:
+        k = frontier.pop()
+        for r in rows_by_var[k]:
+            if r in dropped:
+                continue
+            for u in model.constraints[r].terms:
+                if u in auxiliary and u not in columns_set:
+                    columns_set.add(u)
+                    frontier.append(u)
+    columns = sorted(columns_set)
+    column_of = {k: i for i, k in enumerate(columns)}
+    sub = LinearModel(f"{model.name}[neighbourhood]")
+    sub.variables = [model.variables[k] for k in columns]
+    rows = sorted({r for k in columns for r in rows_by_var[k]} - dropped)
+    for r in rows:
+        row = model.constraints[r]
+        fixed_part = 0.0
+        terms: dict[int, float] = {}
+        for k, c in row.terms.items():
+            if k in column_of:
+                terms[column_of[k]] = c
+            else:
+                fixed_part += c * incumbent[k]
+        sub.constraints.append(
+            replace(row, terms=terms, lb=row.lb - fixed_part, ub=row.ub - fixed_part)
+        )
+    objective = model.objective
+    constant = objective.constant + sum(
+        c * incumbent[k] for k, c in objective.terms.items() if k not in column_of
+    )
+    sub.set_objective(
+        Expr({column_of[k]: c for k, c in objective.terms.items() if k in column_of}, constant),
+        model.sense,
+    )
+    return sub, columns
 
 
 # --------------------------------------------------------------------------------------
@@ -882,6 +963,7 @@ class _Run:
         rng = random.Random(self.options.seed)
         size = max(1, self.options.initial_free)
         total = len(master.integers)
+        largest = total if total <= self.options.max_free else self.options.max_free
         while not self.stopping() and time.perf_counter() < until:
             if self.options.max_rounds is not None and self.rounds >= self.options.max_rounds:
                 return
@@ -913,7 +995,7 @@ class _Run:
                 # every integer free and optimal (dropped lazy rows only relax the model,
                 # and the solution keeps them): a bound for the whole problem
                 self.state.raise_bound(result.bound, f"LNS {label}")
-            size = min(total, int(size * 1.5) + 1) if proven else max(4, int(size * 0.7))
+            size = min(largest, int(size * 1.5) + 1) if proven else max(4, int(size * 0.7))
 
     def solve_neighbourhood(
         self,
@@ -926,49 +1008,33 @@ class _Run:
         """Solve with ``free`` free and the rest fixed; lazy zones inside (see the docstring).
 
         With ``moving`` given, the continuous variables of the other robots are held at the
-        incumbent's values too.  Returns the best solution (or ``None``) and whether it was
-        proven optimal for the neighbourhood.
+        incumbent's values too.  The solver sees only the free variables
+        (:func:`_neighbourhood_model`).  Returns the best solution, as values of the whole
+        master (or ``None``), and whether it was proven optimal for the neighbourhood.
         """
         master = self.master
         assert master is not None
-        bounds = {k: (float(round(incumbent[k])),) * 2 for k in master.integers if k not in free}
-        if moving is not None:
-            for robot, indices in master.robot_vars.items():
-                if robot in moving:
-                    continue
-                for k in indices:
-                    spec = model.variables[k]
-                    value = min(max(incumbent[k], spec.lb), spec.ub)
-                    bounds[k] = (value, value)
-        # rows whose every variable is fixed are constants that the incumbent satisfies:
-        # left out, they cost the solver nothing to translate (most rows of a robot or pair
-        # neighbourhood on a 12-robot cell)
-        fixed = {k for k, (lo, hi) in bounds.items() if lo == hi}
-        constant = {
-            r for r, row in enumerate(model.constraints) if all(k in fixed for k in row.terms)
-        }
         # lazy: a free zone whose rows hold with slack for both of its orders in the
         # incumbent is left out (its rows dropped) until a sub-solution violates it
         lazy = {k for k in free if k in master.zone_of and self._far(k, incumbent)}
-        sub = model
         while True:
-            dropped = constant | {r for k in lazy for r in master.rows_of.get(k, ())}
-            if dropped:
-                sub = replace(
-                    model,
-                    constraints=[c for r, c in enumerate(model.constraints) if r not in dropped],
-                )
             seconds = min(self.options.neighbourhood_seconds, until - time.perf_counter())
             if seconds <= 0 or self.interrupt.is_set:
                 return None, False
+            dropped = {r for k in lazy for r in master.rows_by_var[k]}
+            sub, columns = _neighbourhood_model(master, incumbent, free - lazy, moving, dropped)
             result = self.solve(
                 sub,
                 seconds,
-                SolveHooks(hint=incumbent, bounds=bounds, node_limit=self.options.node_limit),
+                SolveHooks(
+                    hint=[incumbent[k] for k in columns], node_limit=self.options.node_limit
+                ),
             )
             if not result.status.has_solution:
                 return None, False
-            values = list(result.values)
+            values = list(incumbent)
+            for k, value in zip(columns, result.values, strict=True):
+                values[k] = value
             violated = [k for k in sorted(lazy) if not _repairable(master, k, values)]
             if not violated:
                 return replace(result, values=values), result.status == SolveStatus.OPTIMAL
