@@ -58,7 +58,7 @@ import signal
 import threading
 import time
 from collections import defaultdict
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from concurrent.futures import Future
 from dataclasses import dataclass, field, replace
 
@@ -107,6 +107,13 @@ END_MARGIN_SHARE = 0.05
 END_MARGIN_SECONDS = 5.0
 """The solves end min(5 s, 5 % of the limit) before it, for the work after them."""
 
+RELAXATION_SHARE = 0.25
+"""Largest share of the time limit for the relaxation without zones, and for the greedy
+zone sides of its alternatives."""
+
+RELAXATION_GAP = 1e-4
+"""Relative gap at which the relaxation without zones stops."""
+
 FEASIBILITY_TOLERANCE = 1e-6
 """Absolute row tolerance when a sub-solution is checked against the lazy zones' rows."""
 
@@ -139,6 +146,9 @@ class AnytimeOptions:
         Integer variables a neighbourhood frees at most (a deterministic cap on its size:
         beyond a few hundred integers a sub-MILP of a large cell runs into its time cap
         rather than its node limit; a model with no more integers can be freed whole).
+    relaxation
+        Whether the relaxation without collision zones runs (cells with alternatives): a
+        bound, and its alternatives for a second construction.
     full_milp
         Whether the full MILP runs for the bound (else the LP relaxation's bound only, and
         the search has the whole time; for studying the search alone).
@@ -154,6 +164,7 @@ class AnytimeOptions:
     neighbourhood_seconds: float = 20.0
     initial_free: int = 40
     max_free: int = 500
+    relaxation: bool = True
     full_milp: bool = True
 
 
@@ -272,13 +283,14 @@ class _Master:
     """Continuous variables that are not a vertex's (path parts, idle times, stays, ...)."""
 
 
-def _master(
+def _energy_milp(
     graph: CellGraph,
     cycle_time: float,
     energy: dict[int, VertexEnergy],
     zones: Iterable[Resolution],
-) -> _Master:
-    built = build_energy_milp(
+) -> BuiltModel:
+    """The energy MILP at ``cycle_time`` s with the collision zones ``zones``."""
+    return build_energy_milp(
         graph,
         cycle_time,
         {i: ve.cuts for i, ve in energy.items()},
@@ -288,6 +300,15 @@ def _master(
         {(i, pe.index): pe.cuts for i, ve in energy.items() for pe in ve.paths},
         position_idle_options(graph),
     )
+
+
+def _master(
+    graph: CellGraph,
+    cycle_time: float,
+    energy: dict[int, VertexEnergy],
+    zones: Iterable[Resolution],
+) -> _Master:
+    built = _energy_milp(graph, cycle_time, energy, zones)
     model = built.model
     vertex_of: dict[int, int] = {}
     robot_vars: dict[int, list[int]] = defaultdict(list)
@@ -659,6 +680,17 @@ class _Run:
         self.time_values: dict[str, float] = {}
         self.fixed_choices: dict[tuple[str, int, int], float] | None = None
         """The alternatives of the first schedule when the greedy construction made it."""
+        self.relaxed_choices: Future[dict[tuple[str, int, int], float] | None] = Future()
+        """The alternatives of the relaxation without zones (``None``: none to offer)."""
+        self.relaxation_result: SolveResult | None = None
+        self.relaxation_used = False
+        """Whether the relaxation's alternatives have been tried."""
+        self.relaxation_in_bound_thread = False
+        """Whether the bound thread tries them (else the search, between neighbourhoods)."""
+        self.relaxation_finished = threading.Event()
+        """Set once the bound thread is past the relaxation and its construction."""
+        self.constructed = threading.Event()
+        """Set once the first construction has ended (the full MILP waits for it)."""
         self.failure = ""
 
     # ---- helpers
@@ -809,42 +841,8 @@ class _Run:
         master = self.master
         assert master is not None
         model = master.built.model
-        if self.fixed_choices is not None and master.built.variables.choices is not None:
-            # the greedy schedule's alternatives, by the master's names (as the time MILP's)
-            self.time_values = {
-                model.variables[var.index].name: self.fixed_choices[key]
-                for key, var in master.built.variables.choices.binaries.items()
-                if key in self.fixed_choices
-            }
-        bounds: dict[int, tuple[float, float]] = {}
-        choices = master.built.variables.choices
-        # the alternatives' idle modes at their base mode (A13), like the motors-on picks
-        base_picks = {pick.index for pick, _ in choices.idle.values()} if choices else set()
         if self.time_schedule is not None:
-            for k in master.integers:
-                name = model.variables[k].name
-                if k in master.zone_of:
-                    res = master.zone_of[k]
-                    value = _order_value(master, res, self.time_schedule, k)
-                    if value is None and self._unselected(res):
-                        value = _relaxed_order_value(master, res, self.time_schedule, k)
-                elif k in master.idle_pick:  # motors on: the time optimum's waits
-                    value = 1.0 if master.idle_pick[k] else 0.0
-                elif k in base_picks:
-                    value = 0.0
-                elif name in self.time_values:
-                    value = float(round(self.time_values[name]))
-                else:
-                    continue
-                if value is not None:
-                    bounds[k] = (value, value)
-            _log.debug(
-                "construction: %d of %d integers fixed; free: %s",
-                len(bounds),
-                len(master.integers),
-                [model.variables[k].name for k in master.integers if k not in bounds][:5],
-            )
-            result = self.solve(model, self.remaining(), SolveHooks(bounds=bounds))
+            result = self._fixed_sides_solve(self.time_schedule, self.fixed_choices)
             if self._accept(result, "construction (zone sides of the time optimum)"):
                 return
             if self.interrupt.is_set:
@@ -858,6 +856,134 @@ class _Run:
         if result.status == SolveStatus.INFEASIBLE:
             self.failure = f"no schedule exists at cycle time {self.cycle_time:.6g} s"
         self._accept(result, "construction (first MILP solution)")
+
+    def _fixed_sides_solve(
+        self, schedule: Schedule, choices: Mapping[tuple[str, int, int], float] | None
+    ) -> SolveResult:
+        """The master with every integer fixed: zone sides read from ``schedule``'s times,
+        alternatives from ``choices`` (else from the time MILP's values), every idle mode
+        at motors on (an LP)."""
+        master = self.master
+        assert master is not None
+        model = master.built.model
+        if choices is not None and master.built.variables.choices is not None:
+            # the schedule's alternatives, by the master's names (as the time MILP's)
+            self.time_values = {
+                model.variables[var.index].name: choices[key]
+                for key, var in master.built.variables.choices.binaries.items()
+                if key in choices
+            }
+        bounds: dict[int, tuple[float, float]] = {}
+        alternatives = master.built.variables.choices
+        # the alternatives' idle modes at their base mode (A13), like the motors-on picks
+        base_picks = (
+            {pick.index for pick, _ in alternatives.idle.values()} if alternatives else set()
+        )
+        for k in master.integers:
+            name = model.variables[k].name
+            if k in master.zone_of:
+                res = master.zone_of[k]
+                value = _order_value(master, res, schedule, k)
+                if value is None and self._unselected(res):
+                    value = _relaxed_order_value(master, res, schedule, k)
+            elif k in master.idle_pick:  # motors on: the time schedule's waits
+                value = 1.0 if master.idle_pick[k] else 0.0
+            elif k in base_picks:
+                value = 0.0
+            elif name in self.time_values:
+                value = float(round(self.time_values[name]))
+            else:
+                continue
+            if value is not None:
+                bounds[k] = (value, value)
+        _log.debug(
+            "construction: %d of %d integers fixed; free: %s",
+            len(bounds),
+            len(master.integers),
+            [model.variables[k].name for k in master.integers if k not in bounds][:5],
+        )
+        return self.solve(model, self.remaining(), SolveHooks(bounds=bounds))
+
+    # ---- 3b. the relaxation without collision zones: a bound, and alternatives
+
+    def relaxation_solve(self, seconds: float) -> None:
+        """Solve the master without its collision zones (a relaxation of it).
+
+        Its bound is a lower bound on the energy (often above the full MILP's, whose
+        big-M rows make a weak relaxation), and its alternatives, energy-optimal but for
+        the collisions, are handed to the search (:meth:`construct_from_relaxation`).
+        """
+        assert self.cycle_time is not None
+        result: SolveResult | None = None
+        choices: dict[tuple[str, int, int], float] | None = None
+        try:
+            built = _energy_milp(self.graph, self.cycle_time, self.energy_data(), ())
+            # a gap of 1e-4 is enough for the alternatives, and for the bound
+            result = self.solve(built.model, seconds, SolveHooks(), gap=RELAXATION_GAP)
+            if result.status.has_solution:
+                self.state.raise_bound(result.bound, "relaxation without zones")
+                if built.variables.choices is not None:
+                    choices = {
+                        key: float(round(result.values[var.index]))
+                        for key, var in built.variables.choices.binaries.items()
+                    }
+            self.relaxation_result = result
+        finally:
+            self.relaxed_choices.set_result(choices)
+
+    def use_relaxation(self) -> bool:
+        """Construct from the relaxation's alternatives, once they are known; whether it did."""
+        if self.relaxation_used or not self.relaxed_choices.done():
+            return False
+        self.relaxation_used = True
+        choices = self.relaxed_choices.result()
+        if choices is None or self.interrupt.is_set:
+            return False
+        self.construct_from_relaxation(choices)
+        return True
+
+    def construct_from_relaxation(self, choices: Mapping[tuple[str, int, int], float]) -> None:
+        """A schedule with the relaxation's alternatives: zone sides greedily
+        (:func:`~robocell_cli.solve.greedy.greedy_zone_sides`), then the master's LP with
+        them fixed, offered like any other solution."""
+        greedy = greedy_zone_sides(
+            self.graph,
+            self.cycle_time or 0.0,
+            choices,
+            self._greedy_solve,
+            min(self.deadline, time.perf_counter() + RELAXATION_SHARE * self.options.time_limit),
+        )
+        if greedy.schedule is None:
+            self.notes.append(
+                "the relaxation's alternatives: no collision-free schedule found "
+                + (f"({greedy.notes[-1]})" if greedy.notes else "")
+            )
+            return
+        source = "construction (alternatives of the relaxation without zones)"
+        result = self._fixed_sides_solve(greedy.schedule, choices)
+        if not result.status.has_solution:
+            self.notes.append(
+                f"the relaxation's alternatives with greedy zone sides: {result.status.value}"
+            )
+            return
+        self._accept(result, source)
+        # then the zone sides and idle modes of those alternatives, exactly: a neighbourhood
+        # of that solution with every alternative fixed (the sides of zones on alternatives
+        # not chosen are free too: their rows hold for any times with some side, and most
+        # are left out as lazy)
+        master = self.master
+        assert master is not None
+        free = set(master.zone_of) | set(master.idle_pick)
+        alternatives = master.built.variables.choices
+        if alternatives is not None:
+            free.update(pick.index for pick, _ in alternatives.idle.values())
+        until = min(self.deadline, time.perf_counter() + RELAXATION_SHARE * self.options.time_limit)
+        schedule = read_schedule(master.built, master.graph, result, master.energy)
+        better, _ = self.solve_neighbourhood(
+            master.built.model, list(result.values), free, until, None, schedule
+        )
+        if better is not None and better.objective < result.objective:
+            self._accept(better, source)
 
     def _unselected(self, res: Resolution) -> bool:
         """Whether a side of a conditional zone is an alternative the time schedule left out."""
@@ -969,6 +1095,8 @@ class _Run:
                 return
             if not master.integers:
                 return
+            if not self.relaxation_in_bound_thread and self.use_relaxation():
+                continue
             if self.rounds == 0 and master.idle_pick:
                 # first the idle modes alone: every pick free, every zone side kept
                 label, free, moving = "idle modes", set(master.idle_pick), None
@@ -1004,8 +1132,11 @@ class _Run:
         free: set[int],
         until: float,
         moving: frozenset[int] | None = None,
+        schedule: Schedule | None = None,
     ) -> tuple[SolveResult | None, bool]:
         """Solve with ``free`` free and the rest fixed; lazy zones inside (see the docstring).
+
+        ``schedule`` is the schedule of ``incumbent`` (default: the state's incumbent's).
 
         With ``moving`` given, the continuous variables of the other robots are held at the
         incumbent's values too.  The solver sees only the free variables
@@ -1016,7 +1147,9 @@ class _Run:
         assert master is not None
         # lazy: a free zone whose rows hold with slack for both of its orders in the
         # incumbent is left out (its rows dropped) until a sub-solution violates it
-        lazy = {k for k in free if k in master.zone_of and self._far(k, incumbent)}
+        schedule = schedule or self.state.schedule
+        assert schedule is not None
+        lazy = {k for k in free if k in master.zone_of and self._far(k, schedule)}
         while True:
             seconds = min(self.options.neighbourhood_seconds, until - time.perf_counter())
             if seconds <= 0 or self.interrupt.is_set:
@@ -1040,13 +1173,12 @@ class _Run:
                 return replace(result, values=values), result.status == SolveStatus.OPTIMAL
             lazy.difference_update(violated)
 
-    def _far(self, k: int, values: list[float]) -> bool:
-        """Whether zone variable ``k``'s phases are apart by a margin either way round."""
+    def _far(self, k: int, schedule: Schedule) -> bool:
+        """Whether zone variable ``k``'s phases are apart by a margin either way round in
+        ``schedule``."""
         master = self.master
         assert master is not None
         res = master.zone_of[k]
-        schedule = self.state.schedule
-        assert schedule is not None
         omega = schedule.cycle_time
         a = schedule.phase_interval(self.graph, res.first, res.first_phase)
         b = schedule.phase_interval(self.graph, res.second, res.second_phase)
@@ -1165,25 +1297,51 @@ def optimise_anytime(
         if run.cycle_time is None or interrupt.is_set:
             return
         run.debug("cycle time derived")
+        use_relaxation = options.relaxation and graph.has_alternatives
+        parallel_bound = options.threads >= 2 and options.full_milp
+        if not use_relaxation:
+            run.relaxed_choices.set_result(None)
+        run.relaxation_in_bound_thread = parallel_bound
+        if parallel_bound:
+            # the bound thread starts after the construction (translating a model for the
+            # solver is Python work, which would hold up the construction's own): the
+            # relaxation without zones first (its alternatives serve the search), then the
+            # full MILP, hinted with the best schedule by then
+            def bound() -> None:
+                while not run.constructed.wait(0.05):
+                    if interrupt.is_set:
+                        return
+                if use_relaxation and not interrupt.is_set:
+                    run.relaxation_solve(
+                        min(run.remaining(), RELAXATION_SHARE * options.time_limit)
+                    )
+                    run.use_relaxation()
+                run.relaxation_finished.set()
+                if not interrupt.is_set:
+                    run.full_solve(run.remaining(), state.values)
+
+            threading.Thread(target=guarded(bound), name="anytime-bound", daemon=True).start()
         run.master = _master(graph, run.cycle_time, run.energy_data(), graph.collision_zones)
         run.debug("master built")
         if interrupt.is_set:
             return
         run.construct()
         run.debug("constructed")
-        # the bound thread starts after the construction: translating the full master for
-        # the solver is Python work, and while it held the GIL the construction's own
-        # translation waited (seconds on 12-robot cells)
-        if options.threads >= 2 and options.full_milp and not interrupt.is_set:
-            threading.Thread(
-                # hinted with the construction's schedule, when there is one
-                target=guarded(lambda: run.full_solve(run.remaining(), state.values)),
-                name="anytime-bound",
-                daemon=True,
-            ).start()
+        if use_relaxation and not parallel_bound and not interrupt.is_set:
+            run.relaxation_solve(min(run.remaining(), RELAXATION_SHARE * options.time_limit))
+        run.constructed.set()
         if state.values is None:
-            return
-        if options.threads >= 2 and options.full_milp:
+            # the default choices gave nothing: the relaxation's alternatives may (in the
+            # bound thread, with two threads)
+            if parallel_bound:
+                while not run.relaxation_finished.wait(0.05):
+                    if interrupt.is_set:
+                        return
+            else:
+                run.use_relaxation()
+            if state.values is None:
+                return
+        if parallel_bound:
             run.lns(run.deadline)
             return
         run.lp_bound()
