@@ -1091,12 +1091,12 @@ class _Run:
         total = len(master.integers)
         largest = total if total <= self.options.max_free else self.options.max_free
         while not self.stopping() and time.perf_counter() < until:
+            if not self.relaxation_in_bound_thread and self.use_relaxation():
+                continue
             if self.options.max_rounds is not None and self.rounds >= self.options.max_rounds:
                 return
             if not master.integers:
                 return
-            if not self.relaxation_in_bound_thread and self.use_relaxation():
-                continue
             if self.rounds == 0 and master.idle_pick:
                 # first the idle modes alone: every pick free, every zone side kept
                 label, free, moving = "idle modes", set(master.idle_pick), None

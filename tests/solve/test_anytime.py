@@ -219,8 +219,9 @@ def test_alternatives_cell_reaches_the_exact_optimum(threads: int) -> None:
 
 @pytest.mark.slow
 def test_alternatives_search_every_incumbent_checked() -> None:
-    """The search alone (no full MILP): the k-th incumbent, for every k up to the proof,
-    passes the checker and is no worse than the one before; the last is the exact optimum."""
+    """The search alone (no full MILP, no relaxation, whose alternatives give this cell's
+    optimum at once): the k-th incumbent, for every k up to the proof, passes the checker
+    and is no worse than the one before; the last is the exact optimum."""
     cell = generate_cell(ALTERNATIVES, 1)
     assert cell.cycle_time is not None
     exact = run_loop(cell, ReplaySimulator(), cycle=cell.cycle_time)
@@ -229,7 +230,12 @@ def test_alternatives_search_every_incumbent_checked() -> None:
 
     def search(rounds: int | None) -> AnytimeOutcome:
         options = AnytimeOptions(
-            time_limit=60.0, threads=1, full_milp=False, max_rounds=rounds, initial_free=8
+            time_limit=60.0,
+            threads=1,
+            full_milp=False,
+            relaxation=False,
+            max_rounds=rounds,
+            initial_free=8,
         )
         return optimise_anytime(graph, cell.cycle_time, None, options)
 

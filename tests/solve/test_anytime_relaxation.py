@@ -1,0 +1,141 @@
+"""The anytime solve's parts: compact neighbourhood sub-MILPs and the relaxation without zones.
+
+Second methods: a neighbourhood's compact sub-MILP against the whole master with the same
+variables fixed by bounds (the earlier way, and the other backend); the relaxation's bound
+against the zone-free energy MILP solved by HiGHS, and below the exact optimum of the loop
+(``run_loop`` with the replay simulator).  Tolerances: relative 1e-6 on energies (the
+solvers' relative gap), 1e-9 relative on a constant folded into the objective.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from robocell_cli.cell.graph import build_graph
+from robocell_cli.energy.sources import measured_energy
+from robocell_cli.generator import generate_cell
+from robocell_cli.milp.backends import SolveHooks, SolveOptions, get_backend
+from robocell_cli.milp.result import SolveStatus
+from robocell_cli.simulators.replay import ReplaySimulator
+from robocell_cli.solve.anytime import (
+    AnytimeOptions,
+    _energy_milp,
+    _master,
+    _neighbourhood_model,
+    optimise_anytime,
+)
+from robocell_cli.solve.loop import run_loop
+from tests.solve.test_anytime import ALTERNATIVES, assert_checked
+
+ENERGY_RTOL = 1e-6
+
+
+def _construction(seed: int = 1) -> tuple:
+    """(graph, master, values of the first construction): a feasible, non-optimal point."""
+    cell = generate_cell(ALTERNATIVES, seed)
+    assert cell.cycle_time is not None
+    graph = build_graph(cell)
+    first = optimise_anytime(
+        graph,
+        cell.cycle_time,
+        None,
+        AnytimeOptions(time_limit=60.0, threads=1, max_rounds=0, full_milp=False, relaxation=False),
+    )
+    master = _master(graph, cell.cycle_time, measured_energy(graph), graph.collision_zones)
+    return graph, master, list(first.outcome.solve.values)
+
+
+def _objective(model, values) -> float:
+    return model.objective.constant + sum(c * values[k] for k, c in model.objective.terms.items())
+
+
+@pytest.mark.parametrize("robot", [0, 1, 2])
+def test_neighbourhood_model_is_the_master_with_the_rest_fixed(robot: int) -> None:
+    """A robot's neighbourhood (its integers free, its timing free, the others' held): the
+    compact sub-MILP's optimum equals the whole master's with the same variables fixed by
+    bounds, on SCIP and on HiGHS; at the incumbent its objective is the master's."""
+    graph, master, incumbent = _construction()
+    model = master.built.model
+    free = {
+        k for k, vs in master.vertices_of.items() if robot in {graph.vertices[v].robot for v in vs}
+    }
+    moving = frozenset({robot})
+    sub, columns = _neighbourhood_model(master, incumbent, free, moving, set())
+    assert len(columns) < len(model.variables)
+    at_incumbent = [incumbent[k] for k in columns]
+    assert _objective(sub, at_incumbent) == pytest.approx(_objective(model, incumbent), rel=1e-9)
+    # every row of the sub-MILP holds at the incumbent (it is a feasible point of it)
+    for row in sub.constraints:
+        lhs = sum(c * at_incumbent[i] for i, c in row.terms.items())
+        assert row.lb - 1e-6 <= lhs <= row.ub + 1e-6, row.name
+    options = SolveOptions(time_limit=60.0, relative_gap=1e-9, threads=1)
+    bounds = {k: (round(incumbent[k]),) * 2 for k in master.integers if k not in free}
+    for robot_, indices in master.robot_vars.items():
+        if robot_ not in moving:
+            for k in indices:
+                bounds[k] = (incumbent[k], incumbent[k])
+    scip = get_backend("scip")
+    whole = scip.solve(model, options, SolveHooks(bounds=bounds))
+    compact = scip.solve(sub, options)
+    compact_highs = get_backend("highs").solve(sub, options)
+    for result in (whole, compact, compact_highs):
+        assert result.status == SolveStatus.OPTIMAL
+    assert compact.objective == pytest.approx(whole.objective, rel=ENERGY_RTOL)
+    assert compact_highs.objective == pytest.approx(whole.objective, rel=ENERGY_RTOL)
+    assert compact.objective <= _objective(model, incumbent) * (1 + 1e-9)
+
+
+def test_relaxation_bound_is_the_zone_free_optimum_and_below_the_exact_one() -> None:
+    """The relaxation's bound equals the zone-free energy MILP's optimum (HiGHS, a second
+    backend) and lies at or below the exact optimum with the zones (rel 1e-6)."""
+    cell = generate_cell(ALTERNATIVES, 1)
+    assert cell.cycle_time is not None
+    graph = build_graph(cell)
+    result = optimise_anytime(
+        graph,
+        cell.cycle_time,
+        None,
+        AnytimeOptions(time_limit=60.0, threads=1, max_rounds=0, full_milp=False),
+    )
+    bounds = [p.bound for p in result.history if p.source == "relaxation without zones"]
+    assert len(bounds) == 1 and bounds[0] is not None
+    zone_free = _energy_milp(graph, cell.cycle_time, measured_energy(graph), ())
+    highs = get_backend("highs").solve(
+        zone_free.model, SolveOptions(time_limit=60.0, relative_gap=1e-9, threads=1)
+    )
+    assert highs.status == SolveStatus.OPTIMAL
+    # the state clamps a bound at the incumbent's energy: the relaxation's is below it here
+    assert bounds[0] == pytest.approx(min(highs.objective, bounds[0]), rel=ENERGY_RTOL)
+    assert bounds[0] == pytest.approx(highs.objective, rel=1e-4)  # its stopping gap
+    exact = run_loop(cell, ReplaySimulator(), cycle=cell.cycle_time)
+    assert exact.energy.milp is not None
+    assert bounds[0] <= exact.energy.milp * (1 + ENERGY_RTOL)
+    assert_checked(graph, result)
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_relaxation_construction_is_checked_and_never_worse(seed: int) -> None:
+    """No neighbourhood yet (max_rounds 0): with the relaxation's construction the schedule
+    passes the checker and is no worse than the default choices' construction alone."""
+    cell = generate_cell(ALTERNATIVES, seed)
+    assert cell.cycle_time is not None
+    graph = build_graph(cell)
+    runs = {
+        relaxation: optimise_anytime(
+            graph,
+            cell.cycle_time,
+            None,
+            AnytimeOptions(
+                time_limit=60.0,
+                threads=1,
+                max_rounds=0,
+                full_milp=False,
+                relaxation=relaxation,
+            ),
+        )
+        for relaxation in (False, True)
+    }
+    for run in runs.values():
+        assert_checked(graph, run)
+        assert run.energy is not None
+    assert runs[True].energy <= runs[False].energy * (1 + 1e-12)
