@@ -685,12 +685,6 @@ class _Run:
         self.relaxation_result: SolveResult | None = None
         self.relaxation_used = False
         """Whether the relaxation's alternatives have been tried."""
-        self.relaxation_in_bound_thread = False
-        """Whether the bound thread tries them (else the search, between neighbourhoods)."""
-        self.relaxation_finished = threading.Event()
-        """Set once the bound thread is past the relaxation and its construction."""
-        self.constructed = threading.Event()
-        """Set once the first construction has ended (the full MILP waits for it)."""
         self.failure = ""
 
     # ---- helpers
@@ -932,10 +926,12 @@ class _Run:
             self.relaxed_choices.set_result(choices)
 
     def use_relaxation(self) -> bool:
-        """Construct from the relaxation's alternatives, once they are known; whether it did."""
-        if self.relaxation_used or not self.relaxed_choices.done():
+        """Construct from the relaxation's alternatives (once, when known); whether it did."""
+        if self.relaxation_used:
             return False
         self.relaxation_used = True
+        if not self.relaxed_choices.done():
+            return False
         choices = self.relaxed_choices.result()
         if choices is None or self.interrupt.is_set:
             return False
@@ -1091,7 +1087,7 @@ class _Run:
         total = len(master.integers)
         largest = total if total <= self.options.max_free else self.options.max_free
         while not self.stopping() and time.perf_counter() < until:
-            if not self.relaxation_in_bound_thread and self.use_relaxation():
+            if self.use_relaxation():
                 continue
             if self.options.max_rounds is not None and self.rounds >= self.options.max_rounds:
                 return
@@ -1301,44 +1297,29 @@ def optimise_anytime(
         parallel_bound = options.threads >= 2 and options.full_milp
         if not use_relaxation:
             run.relaxed_choices.set_result(None)
-        run.relaxation_in_bound_thread = parallel_bound
-        if parallel_bound:
-            # the bound thread starts after the construction (translating a model for the
-            # solver is Python work, which would hold up the construction's own): the
-            # relaxation without zones first (its alternatives serve the search), then the
-            # full MILP, hinted with the best schedule by then
-            def bound() -> None:
-                while not run.constructed.wait(0.05):
-                    if interrupt.is_set:
-                        return
-                if use_relaxation and not interrupt.is_set:
-                    run.relaxation_solve(
-                        min(run.remaining(), RELAXATION_SHARE * options.time_limit)
-                    )
-                    run.use_relaxation()
-                run.relaxation_finished.set()
-                if not interrupt.is_set:
-                    run.full_solve(run.remaining(), state.values)
-
-            threading.Thread(target=guarded(bound), name="anytime-bound", daemon=True).start()
         run.master = _master(graph, run.cycle_time, run.energy_data(), graph.collision_zones)
         run.debug("master built")
         if interrupt.is_set:
             return
         run.construct()
         run.debug("constructed")
-        if use_relaxation and not parallel_bound and not interrupt.is_set:
+        # the bound thread starts after the construction: translating the full master for
+        # the solver is Python work, and while it held the GIL the construction's own
+        # translation waited (seconds on 12-robot cells)
+        if parallel_bound and not interrupt.is_set:
+            threading.Thread(
+                # hinted with the construction's schedule, when there is one
+                target=guarded(lambda: run.full_solve(run.remaining(), state.values)),
+                name="anytime-bound",
+                daemon=True,
+            ).start()
+        # the relaxation without zones, in the search's thread (its alternatives then enter
+        # the search at the same point in every run): a bound, and a second construction
+        if use_relaxation and not interrupt.is_set:
             run.relaxation_solve(min(run.remaining(), RELAXATION_SHARE * options.time_limit))
-        run.constructed.set()
         if state.values is None:
-            # the default choices gave nothing: the relaxation's alternatives may (in the
-            # bound thread, with two threads)
-            if parallel_bound:
-                while not run.relaxation_finished.wait(0.05):
-                    if interrupt.is_set:
-                        return
-            else:
-                run.use_relaxation()
+            # the default choices gave nothing: the relaxation's alternatives may
+            run.use_relaxation()
             if state.values is None:
                 return
         if parallel_bound:
