@@ -24,15 +24,22 @@ whole by ``AnytimeOptions.time_limit`` s:
    the time-optimal schedule (a *time-optimal relaxation* of the energy problem); the master
    with those fixed and every idle mode at motors-on is an LP whose optimum is the first
    collision-free schedule.  If that fails, the master is solved for its first solution.
-4. **Large-neighbourhood search.**  Free the integer variables that touch one robot, a pair
+4. **Relaxation without zones** (cells with alternatives).  The master without its
+   collision zones, solved in the search's thread: its bound is a lower bound (on large
+   cells above the full MILP's), and its alternatives, energy-optimal but for the
+   collisions, make a second construction: greedy zone sides on the cell restricted to
+   them, the master's LP, then a neighbourhood freeing every zone side and idle mode.
+5. **Large-neighbourhood search.**  Free the integer variables that touch one robot, a pair
    of robots sharing zones, or one time window of the incumbent; fix the rest at the
    incumbent's values; re-solve that part exactly (SCIP, hinted with the incumbent, a
-   deterministic node limit).  Inside the neighbourhood collisions stay lazy: a free zone
-   far from binding in the incumbent enters only when the sub-solution violates it
-   (checked on the master's own rows), and the sub-MILP is solved again.  Improvements are
-   accepted only after the independent checker passes them against every declared zone.
-   The neighbourhood grows after a solve proven optimal and shrinks after one cut short.
-5. **Bound.**  With two threads the full master runs alongside from the end of the
+   deterministic node limit) as a compact sub-MILP whose columns are only the free
+   variables (:func:`_neighbourhood_model`).  Inside the neighbourhood collisions stay
+   lazy: a free zone far from binding in the incumbent enters only when the sub-solution
+   violates it (checked on the master's own rows), and the sub-MILP is solved again.
+   Improvements are accepted only after the independent checker passes them against every
+   declared zone.  The neighbourhood grows after a solve proven optimal and shrinks after
+   one cut short, up to ``max_free`` integers.
+6. **Bound.**  With two threads the full master runs alongside from the end of the
    construction, in its own thread (MathOpt releases the GIL while solving), hinted with
    the construction's schedule, and reports its bound (and incumbent) as they change.
    With one thread the LP relaxation gives the first bound, and the full master, hinted
