@@ -146,7 +146,8 @@ class AnytimeOptions:
     node_limit
         Branch-and-bound nodes per neighbourhood (a deterministic work limit).
     neighbourhood_seconds
-        Wall-clock cap per neighbourhood, s (a safety net; the node limit normally binds).
+        Wall-clock cap per neighbourhood, its lazy re-solves included, s (a safety net; the
+        node limit normally binds); twice that for the relaxation's zone sides.
     initial_free
         Integer variables freed by the first neighbourhood; adapted as the search goes.
     max_free
@@ -168,7 +169,7 @@ class AnytimeOptions:
     relative_gap: float = 1e-6
     max_rounds: int | None = None
     node_limit: int = 2000
-    neighbourhood_seconds: float = 20.0
+    neighbourhood_seconds: float = 10.0
     initial_free: int = 40
     max_free: int = 500
     relaxation: bool = True
@@ -980,10 +981,15 @@ class _Run:
         alternatives = master.built.variables.choices
         if alternatives is not None:
             free.update(pick.index for pick, _ in alternatives.idle.values())
-        until = min(self.deadline, time.perf_counter() + RELAXATION_SHARE * self.options.time_limit)
         schedule = read_schedule(master.built, master.graph, result, master.energy)
         better, _ = self.solve_neighbourhood(
-            master.built.model, list(result.values), free, until, None, schedule
+            master.built.model,
+            list(result.values),
+            free,
+            self.deadline,
+            None,
+            schedule,
+            cap=self.options.neighbourhood_seconds,
         )
         if better is not None and better.objective < result.objective:
             self._accept(better, source)
@@ -1136,10 +1142,13 @@ class _Run:
         until: float,
         moving: frozenset[int] | None = None,
         schedule: Schedule | None = None,
+        cap: float | None = None,
     ) -> tuple[SolveResult | None, bool]:
         """Solve with ``free`` free and the rest fixed; lazy zones inside (see the docstring).
 
-        ``schedule`` is the schedule of ``incumbent`` (default: the state's incumbent's).
+        ``schedule`` is the schedule of ``incumbent`` (default: the state's incumbent's);
+        ``cap`` the wall-clock cap of the neighbourhood, its lazy re-solves included, s
+        (default ``neighbourhood_seconds``).
 
         With ``moving`` given, the continuous variables of the other robots are held at the
         incumbent's values too.  The solver sees only the free variables
@@ -1152,9 +1161,12 @@ class _Run:
         # incumbent is left out (its rows dropped) until a sub-solution violates it
         schedule = schedule or self.state.schedule
         assert schedule is not None
+        # one wall-clock cap for the neighbourhood, its lazy re-solves included
+        cap = self.options.neighbourhood_seconds if cap is None else cap
+        until = min(until, time.perf_counter() + cap)
         lazy = {k for k in free if k in master.zone_of and self._far(k, schedule)}
         while True:
-            seconds = min(self.options.neighbourhood_seconds, until - time.perf_counter())
+            seconds = until - time.perf_counter()
             if seconds <= 0 or self.interrupt.is_set:
                 return None, False
             dropped = {r for k in lazy for r in master.rows_by_var[k]}
