@@ -691,6 +691,8 @@ class _Run:
         self.relaxed_choices: Future[dict[tuple[str, int, int], float] | None] = Future()
         """The alternatives of the relaxation without zones (``None``: none to offer)."""
         self.relaxation_result: SolveResult | None = None
+        self.relaxed_energy: dict[str, float | None] = {}
+        """Robot name -> its energy in the relaxation's schedule, J (the search's guide)."""
         self.relaxation_used = False
         """Whether the relaxation's alternatives have been tried."""
         self.failure = ""
@@ -924,6 +926,8 @@ class _Run:
             result = self.solve(built.model, seconds, SolveHooks(), gap=RELAXATION_GAP)
             if result.status.has_solution:
                 self.state.raise_bound(result.bound, "relaxation without zones")
+                relaxed = read_schedule(built, self.graph, result, self.energy_data())
+                self.relaxed_energy = {r.name: r.energy for r in relaxed.robots}
                 if built.variables.choices is not None:
                     choices = {
                         key: float(round(result.values[var.index]))
@@ -1066,6 +1070,7 @@ class _Run:
             )
             return f"window at {centre:.1f} s", set(ordered[:size]), None
         robots = list(range(len(graph.robots)))
+        excess = self._excess_energy()
         if kind == "pair":
             pairs: dict[tuple[int, int], int] = defaultdict(int)
             for rs in robots_of.values():
@@ -1073,17 +1078,41 @@ class _Run:
                     pairs[tuple(sorted(rs))] += 1  # type: ignore[index]
             if pairs:
                 keys = sorted(pairs)
-                chosen = rng.choices(keys, weights=[pairs[p] for p in keys])[0]
+                weights = (
+                    [excess[a] + excess[b] for a, b in keys]
+                    if excess is not None
+                    else [float(pairs[p]) for p in keys]
+                )
+                chosen = rng.choices(keys, weights=weights)[0]
                 free = self._trim(
                     rng, {k for k, rs in robots_of.items() if rs <= set(chosen)}, size
                 )
                 names = f"{graph.robots[chosen[0]].name}+{graph.robots[chosen[1]].name}"
                 return f"robots {names}", free, frozenset(chosen)
-        r = rng.choice(robots)
+        r = rng.choice(robots) if excess is None else rng.choices(robots, weights=excess)[0]
         free = {k for k, rs in robots_of.items() if r in rs}
         free = self._trim(rng, free, size)
         moving = frozenset(q for k in free for q in robots_of[k]) | {r}
         return f"robot {graph.robots[r].name}", free, moving
+
+    def _excess_energy(self) -> list[float] | None:
+        """Per robot, how much more energy the incumbent spends than the relaxation without
+        zones, J, plus 1 J (so every robot keeps a chance); ``None`` without a relaxation.
+
+        Where the collisions cost energy is where a neighbourhood can win it back: robot
+        and pair neighbourhoods are drawn in proportion to this.
+        """
+        schedule = self.state.schedule
+        if not self.relaxed_energy or schedule is None:
+            return None
+        now = {r.name: r.energy for r in schedule.robots}
+        out = []
+        for robot in self.graph.robots:
+            relaxed, current = self.relaxed_energy.get(robot.name), now.get(robot.name)
+            if relaxed is None or current is None:
+                return None
+            out.append(max(current - relaxed, 0.0) + 1.0)
+        return out
 
     @staticmethod
     def _trim(rng: random.Random, free: set[int], size: int) -> set[int]:
