@@ -688,13 +688,8 @@ class _Run:
         self.time_values: dict[str, float] = {}
         self.fixed_choices: dict[tuple[str, int, int], float] | None = None
         """The alternatives of the first schedule when the greedy construction made it."""
-        self.relaxed_choices: Future[dict[tuple[str, int, int], float] | None] = Future()
-        """The alternatives of the relaxation without zones (``None``: none to offer)."""
-        self.relaxation_result: SolveResult | None = None
         self.relaxed_energy: dict[str, float | None] = {}
         """Robot name -> its energy in the relaxation's schedule, J (the search's guide)."""
-        self.relaxation_used = False
-        """Whether the relaxation's alternatives have been tried."""
         self.failure = ""
 
     # ---- helpers
@@ -910,45 +905,29 @@ class _Run:
 
     # ---- 3b. the relaxation without collision zones: a bound, and alternatives
 
-    def relaxation_solve(self, seconds: float) -> None:
+    def relaxation_solve(self, seconds: float) -> dict[tuple[str, int, int], float] | None:
         """Solve the master without its collision zones (a relaxation of it).
 
         Its bound is a lower bound on the energy (often above the full MILP's, whose
-        big-M rows make a weak relaxation), and its alternatives, energy-optimal but for
-        the collisions, are handed to the search (:meth:`construct_from_relaxation`).
+        big-M rows make a weak relaxation); its robots' energies guide the search
+        (:meth:`_excess_energy`).  Returns its alternatives, energy-optimal but for the
+        collisions (for :meth:`construct_from_relaxation`), or ``None`` without a solution.
         """
         assert self.cycle_time is not None
-        result: SolveResult | None = None
-        choices: dict[tuple[str, int, int], float] | None = None
-        try:
-            built = _energy_milp(self.graph, self.cycle_time, self.energy_data(), ())
-            # a gap of 1e-4 is enough for the alternatives, and for the bound
-            result = self.solve(built.model, seconds, SolveHooks(), gap=RELAXATION_GAP)
-            if result.status.has_solution:
-                self.state.raise_bound(result.bound, "relaxation without zones")
-                relaxed = read_schedule(built, self.graph, result, self.energy_data())
-                self.relaxed_energy = {r.name: r.energy for r in relaxed.robots}
-                if built.variables.choices is not None:
-                    choices = {
-                        key: float(round(result.values[var.index]))
-                        for key, var in built.variables.choices.binaries.items()
-                    }
-            self.relaxation_result = result
-        finally:
-            self.relaxed_choices.set_result(choices)
-
-    def use_relaxation(self) -> bool:
-        """Construct from the relaxation's alternatives (once, when known); whether it did."""
-        if self.relaxation_used:
-            return False
-        self.relaxation_used = True
-        if not self.relaxed_choices.done():
-            return False
-        choices = self.relaxed_choices.result()
-        if choices is None or self.interrupt.is_set:
-            return False
-        self.construct_from_relaxation(choices)
-        return True
+        built = _energy_milp(self.graph, self.cycle_time, self.energy_data(), ())
+        # a gap of 1e-4 is enough for the alternatives, and for the bound
+        result = self.solve(built.model, seconds, SolveHooks(), gap=RELAXATION_GAP)
+        if not result.status.has_solution:
+            return None
+        self.state.raise_bound(result.bound, "relaxation without zones")
+        relaxed = read_schedule(built, self.graph, result, self.energy_data())
+        self.relaxed_energy = {r.name: r.energy for r in relaxed.robots}
+        if built.variables.choices is None:
+            return None
+        return {
+            key: float(round(result.values[var.index]))
+            for key, var in built.variables.choices.binaries.items()
+        }
 
     def construct_from_relaxation(self, choices: Mapping[tuple[str, int, int], float]) -> None:
         """A schedule with the relaxation's alternatives: zone sides greedily
@@ -1129,8 +1108,6 @@ class _Run:
         total = len(master.integers)
         largest = total if total <= self.options.max_free else self.options.max_free
         while not self.stopping() and time.perf_counter() < until:
-            if self.use_relaxation():
-                continue
             if self.options.max_rounds is not None and self.rounds >= self.options.max_rounds:
                 return
             if not master.integers:
@@ -1343,8 +1320,6 @@ def optimise_anytime(
         run.debug("cycle time derived")
         use_relaxation = options.relaxation and graph.has_alternatives
         parallel_bound = options.threads >= 2 and options.full_milp
-        if not use_relaxation:
-            run.relaxed_choices.set_result(None)
         run.master = _master(graph, run.cycle_time, run.energy_data(), graph.collision_zones)
         run.debug("master built")
         if interrupt.is_set:
@@ -1364,12 +1339,13 @@ def optimise_anytime(
         # the relaxation without zones, in the search's thread (its alternatives then enter
         # the search at the same point in every run): a bound, and a second construction
         if use_relaxation and not interrupt.is_set:
-            run.relaxation_solve(min(run.remaining(), RELAXATION_SHARE * options.time_limit))
+            choices = run.relaxation_solve(
+                min(run.remaining(), RELAXATION_SHARE * options.time_limit)
+            )
+            if choices is not None and not interrupt.is_set:
+                run.construct_from_relaxation(choices)
         if state.values is None:
-            # the default choices gave nothing: the relaxation's alternatives may
-            run.use_relaxation()
-            if state.values is None:
-                return
+            return
         if parallel_bound:
             run.lns(run.deadline)
             return

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import pytest
 
-from robocell_cli.cell.graph import build_graph
+from robocell_cli.cell.graph import CellGraph, build_graph
 from robocell_cli.energy.sources import measured_energy
 from robocell_cli.generator import generate_cell
 from robocell_cli.milp.backends import SolveHooks, SolveOptions, get_backend
@@ -19,6 +19,7 @@ from robocell_cli.milp.result import SolveStatus
 from robocell_cli.simulators.replay import ReplaySimulator
 from robocell_cli.solve.anytime import (
     AnytimeOptions,
+    AnytimeOutcome,
     _energy_milp,
     _master,
     _neighbourhood_model,
@@ -30,17 +31,25 @@ from tests.solve.test_anytime import ALTERNATIVES, assert_checked
 ENERGY_RTOL = 1e-6
 
 
+def _constructions(graph: CellGraph, relaxation: bool = True) -> AnytimeOutcome:
+    """The run up to its first neighbourhood: the construction(s) only (one thread, no full
+    MILP, ``max_rounds=0``), at the cell's own cycle time."""
+    return optimise_anytime(
+        graph,
+        graph.cell.cycle_time,
+        None,
+        AnytimeOptions(
+            time_limit=60.0, threads=1, max_rounds=0, full_milp=False, relaxation=relaxation
+        ),
+    )
+
+
 def _construction(seed: int = 1) -> tuple:
     """(graph, master, values of the first construction): a feasible, non-optimal point."""
     cell = generate_cell(ALTERNATIVES, seed)
     assert cell.cycle_time is not None
     graph = build_graph(cell)
-    first = optimise_anytime(
-        graph,
-        cell.cycle_time,
-        None,
-        AnytimeOptions(time_limit=60.0, threads=1, max_rounds=0, full_milp=False, relaxation=False),
-    )
+    first = _constructions(graph, relaxation=False)
     master = _master(graph, cell.cycle_time, measured_energy(graph), graph.collision_zones)
     return graph, master, list(first.outcome.solve.values)
 
@@ -91,12 +100,7 @@ def test_relaxation_bound_is_the_zone_free_optimum_and_below_the_exact_one() -> 
     cell = generate_cell(ALTERNATIVES, 1)
     assert cell.cycle_time is not None
     graph = build_graph(cell)
-    result = optimise_anytime(
-        graph,
-        cell.cycle_time,
-        None,
-        AnytimeOptions(time_limit=60.0, threads=1, max_rounds=0, full_milp=False),
-    )
+    result = _constructions(graph)
     bounds = [p.bound for p in result.history if p.source == "relaxation without zones"]
     assert len(bounds) == 1 and bounds[0] is not None
     zone_free = _energy_milp(graph, cell.cycle_time, measured_energy(graph), ())
@@ -120,21 +124,7 @@ def test_relaxation_construction_is_checked_and_never_worse(seed: int) -> None:
     cell = generate_cell(ALTERNATIVES, seed)
     assert cell.cycle_time is not None
     graph = build_graph(cell)
-    runs = {
-        relaxation: optimise_anytime(
-            graph,
-            cell.cycle_time,
-            None,
-            AnytimeOptions(
-                time_limit=60.0,
-                threads=1,
-                max_rounds=0,
-                full_milp=False,
-                relaxation=relaxation,
-            ),
-        )
-        for relaxation in (False, True)
-    }
+    runs = {relaxation: _constructions(graph, relaxation) for relaxation in (False, True)}
     for run in runs.values():
         assert_checked(graph, run)
         assert run.energy is not None
