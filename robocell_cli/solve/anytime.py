@@ -146,8 +146,8 @@ class AnytimeOptions:
     node_limit
         Branch-and-bound nodes per neighbourhood (a deterministic work limit).
     neighbourhood_seconds
-        Wall-clock cap per neighbourhood, its lazy re-solves included, s (a safety net; the
-        node limit normally binds); twice that for the relaxation's zone sides.
+        Wall-clock cap per neighbourhood, its lazy re-solves included (the relaxation's zone
+        sides too), s (a safety net; the node limit normally binds).
     initial_free
         Integer variables freed by the first neighbourhood; adapted as the search goes.
     max_free
@@ -277,8 +277,6 @@ class _Master:
     """Indices of the integer variables."""
     vertices_of: dict[int, frozenset[int]]
     """Integer variable -> the graph vertices whose variables share its rows."""
-    rows_of: dict[int, list[int]]
-    """Integer variable -> the rows it appears in."""
     zone_of: dict[int, Resolution]
     """Order variable -> its collision resolution."""
     idle_pick: dict[int, bool]
@@ -337,14 +335,12 @@ def _master(
     for r, row in enumerate(model.constraints):
         for k in row.terms:
             rows_by_var[k].append(r)
-    # integers and auxiliary continuous variables
-    rows_of = {k: rows for k, rows in enumerate(rows_by_var) if rows and k not in vertex_of}
     integer_set = set(integers)
     vertices_of: dict[int, frozenset[int]] = {}
     for k in integers:
         found: set[int] = set()
         auxiliary: set[int] = set()
-        for r in rows_of.get(k, ()):
+        for r in rows_by_var[k]:
             for v in model.constraints[r].terms:
                 if v in vertex_of:
                     found.add(vertex_of[v])
@@ -352,7 +348,7 @@ def _master(
                     auxiliary.add(v)
         if not found:  # e.g. an idle pick: pick -> time in the mode -> the vertex's waits
             for u in auxiliary:
-                for r in rows_of.get(u, ()):
+                for r in rows_by_var[u]:
                     found.update(vertex_of[v] for v in model.constraints[r].terms if v in vertex_of)
         vertices_of[k] = frozenset(found)
     zone_of = {var.index: res for res, var in built.variables.order.items()}
@@ -365,7 +361,6 @@ def _master(
         energy,
         integers,
         vertices_of,
-        rows_of,
         zone_of,
         idle_pick,
         dict(robot_vars),
@@ -432,7 +427,7 @@ def _repairable(master: _Master, k: int, values: list[float]) -> bool:
     candidates = sorted(range(lo, hi + 1), key=lambda v: abs(v - original))
     for v in candidates:
         values[k] = float(v)
-        if all(_row_ok(model, r, values) for r in master.rows_of.get(k, ())):
+        if all(_row_ok(model, r, values) for r in master.rows_by_var[k]):
             return True
     values[k] = original
     return False
@@ -930,12 +925,14 @@ class _Run:
         }
 
     def construct_from_relaxation(self, choices: Mapping[tuple[str, int, int], float]) -> None:
-        """A schedule with the relaxation's alternatives: zone sides greedily
-        (:func:`~robocell_cli.solve.greedy.greedy_zone_sides`), then the master's LP with
-        them fixed, offered like any other solution."""
+        """Schedules with the relaxation's alternatives, offered like any other solution:
+        zone sides greedily (:func:`~robocell_cli.solve.greedy.greedy_zone_sides`) and the
+        master's LP with them fixed, then one neighbourhood freeing every zone side and idle
+        mode with the alternatives held."""
+        assert self.cycle_time is not None
         greedy = greedy_zone_sides(
             self.graph,
-            self.cycle_time or 0.0,
+            self.cycle_time,
             choices,
             self._greedy_solve,
             min(self.deadline, time.perf_counter() + RELAXATION_SHARE * self.options.time_limit),
@@ -966,7 +963,6 @@ class _Run:
             free.update(pick.index for pick, _ in alternatives.idle.values())
         schedule = read_schedule(master.built, master.graph, result, master.energy)
         better, _ = self.solve_neighbourhood(
-            master.built.model,
             list(result.values),
             free,
             self.deadline,
@@ -1102,7 +1098,6 @@ class _Run:
     def lns(self, until: float) -> None:
         master = self.master
         assert master is not None
-        model = master.built.model
         rng = random.Random(self.options.seed)
         size = max(1, self.options.initial_free)
         total = len(master.integers)
@@ -1121,7 +1116,7 @@ class _Run:
             assert incumbent is not None and self.state.energy is not None
             best = self.state.energy
             t0 = time.perf_counter()
-            result, proven = self.solve_neighbourhood(model, incumbent, free, until, moving)
+            result, proven = self.solve_neighbourhood(incumbent, free, until, moving)
             self.rounds += 1
             _log.debug(
                 "LNS %s: %d free, %.2f s, %s, %s",
@@ -1142,7 +1137,6 @@ class _Run:
 
     def solve_neighbourhood(
         self,
-        model: LinearModel,
         incumbent: list[float],
         free: set[int],
         until: float,

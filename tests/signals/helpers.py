@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import os
+import signal
 import sys
 import time
 from dataclasses import replace
@@ -21,6 +22,12 @@ from robocell_cli.milp.result import SolveResult
 from robocell_cli.simulators.command import CommandSimulator
 from robocell_cli.studies.batch import Job, Row
 from tests.milp.hard import market_split, with_market_split
+
+INTERRUPT_EXITS = [
+    (signal.SIGINT, 130, "error: interrupted by Ctrl-C (SIGINT)"),
+    (signal.SIGTERM, 143, "error: interrupted by SIGTERM"),
+]
+"""(signal, exit code, the one line on stderr) of an interrupted command (128 + signal)."""
 
 SLEEPY_SIMULATOR = """\
 import os, sys, time

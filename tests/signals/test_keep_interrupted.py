@@ -21,6 +21,7 @@ from typer.testing import CliRunner
 
 from robocell_cli.cli.app import app
 from tests.conftest import ROOT
+from tests.signals.helpers import INTERRUPT_EXITS
 from tests.signals.test_signals import END_TIMEOUT_S, START_TIMEOUT_S, _cli, _wait_for
 
 pytestmark = pytest.mark.skipif(os.name != "posix", reason="POSIX signals")
@@ -53,13 +54,7 @@ def _interrupt(tmp_path: Path, signum: int, *extra: str) -> tuple[int, str, str]
     return proc.returncode, stdout, stderr
 
 
-@pytest.mark.parametrize(
-    ("signum", "code", "line"),
-    [
-        (signal.SIGINT, 130, "error: interrupted by Ctrl-C (SIGINT)"),
-        (signal.SIGTERM, 143, "error: interrupted by SIGTERM"),
-    ],
-)
+@pytest.mark.parametrize(("signum", "code", "line"), INTERRUPT_EXITS)
 def test_keep_interrupted_writes_the_best_schedule_so_far(
     tmp_path: Path, signum: int, code: int, line: str
 ) -> None:

@@ -29,7 +29,7 @@ from robocell_cli.milp.backends import (
 from robocell_cli.milp.result import SolveStatus
 from tests.conftest import ROOT
 from tests.milp.hard import market_split
-from tests.signals.helpers import SLEEPY_SIMULATOR
+from tests.signals.helpers import INTERRUPT_EXITS, SLEEPY_SIMULATOR
 
 pytestmark = pytest.mark.skipif(os.name != "posix", reason="POSIX signals")
 
@@ -126,13 +126,7 @@ def _cli(tmp_path: Path, *argv: str) -> subprocess.Popen[str]:
     )
 
 
-@pytest.mark.parametrize(
-    ("signum", "code", "line"),
-    [
-        (signal.SIGINT, 130, "error: interrupted by Ctrl-C (SIGINT)"),
-        (signal.SIGTERM, 143, "error: interrupted by SIGTERM"),
-    ],
-)
+@pytest.mark.parametrize(("signum", "code", "line"), INTERRUPT_EXITS)
 def test_optimise_interrupted_exits_with_one_line_and_leaves_out_untouched(
     tmp_path: Path, signum: int, code: int, line: str
 ) -> None:
