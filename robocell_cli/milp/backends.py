@@ -377,23 +377,10 @@ class MathOptBackend:
         from ortools.math_opt.python import mathopt  # lazy: 0.3 s import
 
         hooks = hooks or SolveHooks()
-        m = mathopt.Model(name=model.name)
-        xs = []
-        for index, v in enumerate(model.variables):
-            lb, ub = hooks.bounds.get(index, (v.lb, v.ub))
-            xs.append(m.add_variable(lb=lb, ub=ub, is_integer=v.integer, name=v.name))
         _check_stop()
-        for n, c in enumerate(model.constraints):
-            if n % 1000 == 0:
-                _check_stop()
-            expr = mathopt.LinearExpression(sum(k * xs[i] for i, k in c.terms.items()))
-            m.add_linear_constraint(lb=c.lb, ub=c.ub, expr=expr, name=c.name)
-        objective = sum(k * xs[i] for i, k in model.objective.terms.items())
-        objective = objective + model.objective.constant
-        if model.sense == "max":
-            m.maximize(objective)
-        else:
-            m.minimize(objective)
+        m = mathopt.Model.from_model_proto(_model_proto(model, hooks.bounds))
+        xs = list(m.variables())  # in the order of their ids: the model's indices
+        _check_stop()
 
         params = mathopt.SolveParameters(
             relative_gap_tolerance=options.relative_gap,
@@ -474,6 +461,57 @@ class MathOptBackend:
             message=f"{reason.name.lower()}"
             + (f" ({result.termination.detail})" if result.termination.detail else ""),
         )
+
+
+def _model_proto(model: LinearModel, bounds: dict[int, tuple[float, float]]) -> Any:
+    """MathOpt's ``ModelProto`` of ``model``, with ``bounds`` replacing variables' bounds.
+
+    Built as flat arrays (C++-backed repeated fields) rather than through MathOpt's Python
+    model, whose per-term objects took ten times as long (1.1 s against 0.11 s for the
+    24,783 rows of a 12-robot master): the anytime solve translates a model for every
+    neighbourhood.  Variable and row ids are the model's indices; zero coefficients are
+    left out.
+    """
+    from ortools.math_opt import model_pb2  # lazy, with mathopt
+
+    proto = model_pb2.ModelProto(name=model.name)
+    variables = proto.variables
+    variables.ids.extend(range(len(model.variables)))
+    lower, upper = [], []
+    for index, v in enumerate(model.variables):
+        lb, ub = bounds.get(index, (v.lb, v.ub))
+        lower.append(lb)
+        upper.append(ub)
+    variables.lower_bounds.extend(lower)
+    variables.upper_bounds.extend(upper)
+    variables.integers.extend([v.integer for v in model.variables])
+    variables.names.extend([v.name for v in model.variables])
+    rows = proto.linear_constraints
+    rows.ids.extend(range(len(model.constraints)))
+    rows.lower_bounds.extend([c.lb for c in model.constraints])
+    rows.upper_bounds.extend([c.ub for c in model.constraints])
+    rows.names.extend([c.name for c in model.constraints])
+    row_ids: list[int] = []
+    column_ids: list[int] = []
+    coefficients: list[float] = []
+    for r, c in enumerate(model.constraints):
+        # the matrix is row-major with ascending columns within a row
+        for i, k in sorted(c.terms.items()):
+            if k:
+                row_ids.append(r)
+                column_ids.append(i)
+                coefficients.append(k)
+    matrix = proto.linear_constraint_matrix
+    matrix.row_ids.extend(row_ids)
+    matrix.column_ids.extend(column_ids)
+    matrix.coefficients.extend(coefficients)
+    objective = proto.objective
+    objective.maximize = model.sense == "max"
+    objective.offset = model.objective.constant
+    terms = sorted((i, k) for i, k in model.objective.terms.items() if k)
+    objective.linear_coefficients.ids.extend([i for i, _ in terms])
+    objective.linear_coefficients.values.extend([k for _, k in terms])
+    return proto
 
 
 def _hook_arguments(

@@ -685,6 +685,9 @@ class _Run:
         """The alternatives of the first schedule when the greedy construction made it."""
         self.relaxed_energy: dict[str, float | None] = {}
         """Robot name -> its energy in the relaxation's schedule, J (the search's guide)."""
+        self.size_of: dict[tuple[object, ...], int] = {}
+        """Neighbourhood key -> integers its next neighbourhood frees at most (halved where
+        one ran out of its cap with nothing better, grown by half once one is proven)."""
         self.failure = ""
 
     # ---- helpers
@@ -1014,9 +1017,11 @@ class _Run:
 
     def neighbourhood(
         self, rng: random.Random, size: int
-    ) -> tuple[str, set[int], frozenset[int] | None]:
-        """A neighbourhood: its name, the integer variables it frees (about ``size``) and
-        the robots whose timing may change with them (``None``: every robot).
+    ) -> tuple[str, tuple[object, ...], set[int], frozenset[int] | None]:
+        """A neighbourhood: its name, its kind's key (a robot, a pair, windows), the
+        integer variables it frees (about ``size``, fewer where that key's neighbourhoods
+        ran out of time before: see :attr:`size_of`) and the robots whose timing may change
+        with them (``None``: every robot).
 
         Robot and pair neighbourhoods also hold the other robots' timing at the incumbent's,
         which makes their sub-MILPs small; window neighbourhoods leave all timing free.
@@ -1025,7 +1030,7 @@ class _Run:
         assert master is not None and self.state.schedule is not None
         graph = self.graph
         if size >= len(master.integers):
-            return "whole model", set(master.integers), None
+            return "whole model", ("whole",), set(master.integers), None
         kind = rng.choice(("robot", "pair", "window"))
         robots_of = {
             k: frozenset(graph.vertices[v].robot for v in vs)
@@ -1043,7 +1048,8 @@ class _Run:
                 master.integers,
                 key=lambda k: (min(abs(starts[k] - centre), omega - abs(starts[k] - centre)), k),
             )
-            return f"window at {centre:.1f} s", set(ordered[:size]), None
+            count = min(size, self.size_of.get(("window",), size))
+            return f"window at {centre:.1f} s", ("window",), set(ordered[:count]), None
         robots = list(range(len(graph.robots)))
         excess = self._excess_energy()
         if kind == "pair":
@@ -1059,16 +1065,20 @@ class _Run:
                     else [float(pairs[p]) for p in keys]
                 )
                 chosen = rng.choices(keys, weights=weights)[0]
+                key: tuple[object, ...] = ("pair", *chosen)
                 free = self._trim(
-                    rng, {k for k, rs in robots_of.items() if rs <= set(chosen)}, size
+                    rng,
+                    {k for k, rs in robots_of.items() if rs <= set(chosen)},
+                    min(size, self.size_of.get(key, size)),
                 )
                 names = f"{graph.robots[chosen[0]].name}+{graph.robots[chosen[1]].name}"
-                return f"robots {names}", free, frozenset(chosen)
+                return f"robots {names}", key, free, frozenset(chosen)
         r = rng.choice(robots) if excess is None else rng.choices(robots, weights=excess)[0]
+        key = ("robot", r)
         free = {k for k, rs in robots_of.items() if r in rs}
-        free = self._trim(rng, free, size)
+        free = self._trim(rng, free, min(size, self.size_of.get(key, size)))
         moving = frozenset(q for k in free for q in robots_of[k]) | {r}
-        return f"robot {graph.robots[r].name}", free, moving
+        return f"robot {graph.robots[r].name}", key, free, moving
 
     def _excess_energy(self) -> list[float] | None:
         """Per robot, how much more energy the incumbent spends than the relaxation without
@@ -1107,11 +1117,12 @@ class _Run:
                 return
             if not master.integers:
                 return
+            key: tuple[object, ...]
             if self.rounds == 0 and master.idle_pick:
                 # first the idle modes alone: every pick free, every zone side kept
-                label, free, moving = "idle modes", set(master.idle_pick), None
+                label, key, free, moving = "idle modes", ("idle",), set(master.idle_pick), None
             else:
-                label, free, moving = self.neighbourhood(rng, size)
+                label, key, free, moving = self.neighbourhood(rng, size)
             incumbent = self.state.values
             assert incumbent is not None and self.state.energy is not None
             best = self.state.energy
@@ -1129,6 +1140,15 @@ class _Run:
             better = result is not None and result.objective < best - 1e-9 * max(abs(best), 1.0)
             if better and result is not None and self._accept(result, f"LNS {label}"):
                 self.improvements += 1
+            if proven and key in self.size_of:
+                # grown back like the overall size (at once to the old size, the same cap
+                # could be hit again)
+                self.size_of[key] = int(self.size_of[key] * 1.5) + 1
+            elif not proven and not better:
+                # out of time (or nodes) with nothing better: that key's next neighbourhood
+                # frees half as many (drawn again, the same hard sub-MILP would eat the
+                # same cap; on L s1 one robot's did, four times over)
+                self.size_of[key] = max(4, len(free) // 2)
             if proven and result is not None and len(free) == total and moving is None:
                 # every integer free and optimal (dropped lazy rows only relax the model,
                 # and the solution keeps them): a bound for the whole problem
