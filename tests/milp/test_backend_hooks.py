@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import os
 import random
 
@@ -15,7 +16,7 @@ from robocell_cli.milp.backends import (
     get_backend,
     quiet_native_noise,
 )
-from robocell_cli.milp.model import LinearModel, total
+from robocell_cli.milp.model import Constraint, LinearModel, total
 from robocell_cli.milp.result import SolveStatus
 
 
@@ -95,3 +96,30 @@ def test_quiet_native_noise_filters_only_the_known_lines(capfd: pytest.CaptureFi
     err = capfd.readouterr().err
     assert "a real message" in err
     assert "SCIPcatchEvent" not in err
+
+
+def test_model_proto_matches_mathopt_built_term_by_term() -> None:
+    """The flat-array translation equals MathOpt's own model built term by term (MathOpt's
+    Python API, a second method), with a bound override, a constant, a maximised objective,
+    a free row and a zero coefficient (left out by both)."""
+    from ortools.math_opt.python import mathopt
+
+    from robocell_cli.milp.backends import _model_proto
+
+    model = knapsack(items=12, rows=3)
+    z = model.add_var("z", -5.0, 7.5)
+    model.constraints.append(Constraint("with_zero", {z.index: 1.0, 0: 0.0}, -math.inf, 3.0))
+    model.objective.constant = 4.25
+    bounds = {1: (1.0, 1.0), z.index: (-1.0, 2.0)}
+
+    reference = mathopt.Model(name=model.name)
+    xs = []
+    for index, v in enumerate(model.variables):
+        lb, ub = bounds.get(index, (v.lb, v.ub))
+        xs.append(reference.add_variable(lb=lb, ub=ub, is_integer=v.integer, name=v.name))
+    for c in model.constraints:
+        expr = mathopt.LinearExpression(sum(k * xs[i] for i, k in c.terms.items() if k))
+        reference.add_linear_constraint(lb=c.lb, ub=c.ub, expr=expr, name=c.name)
+    reference.maximize(sum(k * xs[i] for i, k in model.objective.terms.items()) + 4.25)
+
+    assert _model_proto(model, bounds) == reference.export_model()
