@@ -719,8 +719,14 @@ class _Run:
         )
 
     def solve(
-        self, model: LinearModel, seconds: float, hooks: SolveHooks, gap: float | None = None
+        self,
+        model: LinearModel,
+        seconds: float,
+        hooks: SolveHooks,
+        gap: float | None = None,
+        interrupt: Interrupt | None = None,
     ) -> SolveResult:
+        """Solve on one thread, stopped by ``interrupt`` (default: the run's)."""
         options = SolveOptions(
             time_limit=max(seconds, 0.01),
             relative_gap=self.options.relative_gap if gap is None else gap,
@@ -728,7 +734,7 @@ class _Run:
             seed=self.options.seed,
         )
         if isinstance(self.backend, MathOptBackend):
-            hooks.interrupt = self.interrupt
+            hooks.interrupt = interrupt or self.interrupt
             return self.backend.solve(model, options, hooks)
         return self.backend.solve(model, options)
 
@@ -903,18 +909,20 @@ class _Run:
 
     # ---- 3b. the relaxation without collision zones: a bound, and alternatives
 
-    def relaxation_solve(self, seconds: float) -> dict[tuple[str, int, int], float] | None:
-        """Solve the master without its collision zones (a relaxation of it).
+    def relaxation_solve(
+        self, cycle_time: float, seconds: float, interrupt: Interrupt | None = None
+    ) -> dict[tuple[str, int, int], float] | None:
+        """Solve the master at ``cycle_time`` s without its collision zones (a relaxation
+        of it), for at most ``seconds`` s, stopped by ``interrupt`` (default: the run's).
 
         Its bound is a lower bound on the energy (often above the full MILP's, whose
         big-M rows make a weak relaxation); its robots' energies guide the search
         (:meth:`_excess_energy`).  Returns its alternatives, energy-optimal but for the
         collisions (for :meth:`construct_from_relaxation`), or ``None`` without a solution.
         """
-        assert self.cycle_time is not None
-        built = _energy_milp(self.graph, self.cycle_time, self.energy_data(), ())
+        built = _energy_milp(self.graph, cycle_time, self.energy_data(), ())
         # a gap of 1e-4 is enough for the alternatives, and for the bound
-        result = self.solve(built.model, seconds, SolveHooks(), gap=RELAXATION_GAP)
+        result = self.solve(built.model, seconds, SolveHooks(), RELAXATION_GAP, interrupt)
         if not result.status.has_solution:
             return None
         self.state.raise_bound(result.bound, "relaxation without zones")
@@ -1314,7 +1322,75 @@ def optimise_anytime(
 
         return body
 
+    use_relaxation = options.relaxation and graph.has_alternatives
+    parallel_bound = options.threads >= 2 and options.full_milp
+    # with two threads the relaxation without zones runs in the bound thread, alongside the
+    # first schedule's search (from the start when the cycle time is given), then the full
+    # MILP; the search waits for the relaxation's alternatives (so they enter it at the
+    # same point in every run)
+    relaxed: Future[dict[tuple[str, int, int], float] | None] = Future()
+    relaxation_stop = Interrupt()  # also ends it when the search finds no first schedule
+    interrupt._attach(relaxation_stop)
+    constructed = threading.Event()
+    bound_started: list[threading.Thread] = []
+
+    def bound(cycle: float) -> None:
+        try:
+            if use_relaxation:
+                seconds = min(run.remaining(), RELAXATION_SHARE * options.time_limit)
+                relaxed.set_result(run.relaxation_solve(cycle, seconds, relaxation_stop))
+        finally:
+            if not relaxed.done():
+                relaxed.set_result(None)
+        while not constructed.wait(0.05):
+            if run.stopping():
+                return
+        if run.master is not None and state.values is not None and not run.stopping():
+            # hinted with the construction's schedule
+            run.full_solve(run.remaining(), state.values)
+
+    def start_bound(cycle: float) -> None:
+        if parallel_bound and not bound_started and not interrupt.is_set:
+            thread = threading.Thread(
+                target=guarded(lambda: bound(cycle)), name="anytime-bound", daemon=True
+            )
+            bound_started.append(thread)
+            thread.start()
+
     def search() -> None:
+        if cycle_time is not None and relax is None:
+            start_bound(cycle_time)
+        try:
+            first_schedule()
+        finally:
+            constructed.set()
+            if state.values is None:
+                relaxation_stop.interrupt()
+        if state.values is None or interrupt.is_set:
+            return
+        if use_relaxation:
+            if bound_started:
+                choices = relaxed.result()
+            else:
+                assert run.cycle_time is not None  # a first schedule has one
+                choices = run.relaxation_solve(
+                    run.cycle_time, min(run.remaining(), RELAXATION_SHARE * options.time_limit)
+                )
+            if choices is not None and not interrupt.is_set:
+                run.construct_from_relaxation(choices)
+        if parallel_bound:
+            run.lns(run.deadline)
+            return
+        run.lp_bound()
+        if not options.full_milp:
+            run.lns(run.deadline)
+            return
+        # one thread: half of what is left to the search, the rest to the full MILP
+        run.lns(time.perf_counter() + 0.5 * run.remaining())
+        if not run.stopping():
+            run.full_solve(run.remaining(), state.values)
+
+    def first_schedule() -> None:
         run.cycle_time = run.derive_cycle(cycle_time, relax)
         if (
             run.cycle_time is None
@@ -1332,45 +1408,13 @@ def optimise_anytime(
         if run.cycle_time is None or interrupt.is_set:
             return
         run.debug("cycle time derived")
-        use_relaxation = options.relaxation and graph.has_alternatives
-        parallel_bound = options.threads >= 2 and options.full_milp
+        start_bound(run.cycle_time)
         run.master = _master(graph, run.cycle_time, run.energy_data(), graph.collision_zones)
         run.debug("master built")
         if interrupt.is_set:
             return
         run.construct()
         run.debug("constructed")
-        # the bound thread starts after the construction: translating the full master for
-        # the solver is Python work, and while it held the GIL the construction's own
-        # translation waited (seconds on 12-robot cells)
-        if parallel_bound and not interrupt.is_set:
-            threading.Thread(
-                # hinted with the construction's schedule, when there is one
-                target=guarded(lambda: run.full_solve(run.remaining(), state.values)),
-                name="anytime-bound",
-                daemon=True,
-            ).start()
-        # the relaxation without zones, in the search's thread (its alternatives then enter
-        # the search at the same point in every run): a bound, and a second construction
-        if use_relaxation and not interrupt.is_set:
-            choices = run.relaxation_solve(
-                min(run.remaining(), RELAXATION_SHARE * options.time_limit)
-            )
-            if choices is not None and not interrupt.is_set:
-                run.construct_from_relaxation(choices)
-        if state.values is None:
-            return
-        if parallel_bound:
-            run.lns(run.deadline)
-            return
-        run.lp_bound()
-        if not options.full_milp:
-            run.lns(run.deadline)
-            return
-        # one thread: half of what is left to the search, the rest to the full MILP
-        run.lns(time.perf_counter() + 0.5 * run.remaining())
-        if not run.stopping():
-            run.full_solve(run.remaining(), state.values)
 
     signalled: list[int] = []
 
