@@ -25,10 +25,12 @@ whole by ``AnytimeOptions.time_limit`` s:
    with those fixed and every idle mode at motors-on is an LP whose optimum is the first
    collision-free schedule.  If that fails, the master is solved for its first solution.
 4. **Relaxation without zones** (cells with alternatives).  The master without its
-   collision zones, solved in the search's thread: its bound is a lower bound (on large
-   cells above the full MILP's), and its alternatives, energy-optimal but for the
-   collisions, make a second construction: greedy zone sides on the cell restricted to
-   them, the master's LP, then a neighbourhood freeing every zone side and idle mode.
+   collision zones: its bound is a lower bound (on large cells above the full MILP's), and
+   its alternatives, energy-optimal but for the collisions, make a second construction:
+   greedy zone sides on the cell restricted to them, the master's LP, then a neighbourhood
+   freeing every zone side and idle mode.  With two threads it runs in the bound thread
+   alongside steps 1-3 (from the start when the cycle time is given), and the search waits
+   for its alternatives; with one, in the search's thread after step 3.
 5. **Large-neighbourhood search.**  Free the integer variables that touch one robot, a pair
    of robots sharing zones, or one time window of the incumbent; fix the rest at the
    incumbent's values; re-solve that part exactly (SCIP, hinted with the incumbent, a
@@ -38,10 +40,12 @@ whole by ``AnytimeOptions.time_limit`` s:
    violates it (checked on the master's own rows), and the sub-MILP is solved again.
    Improvements are accepted only after the independent checker passes them against every
    declared zone.  The neighbourhood grows after a solve proven optimal and shrinks after
-   one cut short, up to ``max_free`` integers.
+   one cut short, up to ``max_free`` integers; a robot, pair or the windows whose
+   neighbourhood was cut short with nothing better frees half as many the next time.
 6. **Bound.**  With two threads the full master runs alongside from the end of the
-   construction, in its own thread (MathOpt releases the GIL while solving), hinted with
-   the construction's schedule, and reports its bound (and incumbent) as they change.
+   construction (and of the relaxation), in the bound thread (MathOpt releases the GIL
+   while solving), hinted with the construction's schedule, and reports its bound (and
+   incumbent) as they change.
    With one thread the LP relaxation gives the first bound, and the full master, hinted
    with the incumbent, gets the second half of the remaining time.
 

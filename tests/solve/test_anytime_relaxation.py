@@ -9,12 +9,23 @@ solvers' relative gap), 1e-9 relative on a constant folded into the objective.
 
 from __future__ import annotations
 
+import random
+import time
+from concurrent.futures import Future
+from dataclasses import replace
+
 import pytest
 
 from robocell_cli.cell.graph import CellGraph, build_graph
 from robocell_cli.energy.sources import measured_energy
 from robocell_cli.generator import generate_cell
-from robocell_cli.milp.backends import SolveHooks, SolveOptions, get_backend
+from robocell_cli.milp.backends import (
+    Interrupt,
+    SolveHooks,
+    SolveOptions,
+    get_backend,
+    solves_running,
+)
 from robocell_cli.milp.result import SolveStatus
 from robocell_cli.simulators.replay import ReplaySimulator
 from robocell_cli.solve.anytime import (
@@ -23,6 +34,8 @@ from robocell_cli.solve.anytime import (
     _energy_milp,
     _master,
     _neighbourhood_model,
+    _Run,
+    _State,
     optimise_anytime,
 )
 from robocell_cli.solve.loop import run_loop
@@ -129,3 +142,103 @@ def test_relaxation_construction_is_checked_and_never_worse(seed: int) -> None:
         assert_checked(graph, run)
         assert run.energy is not None
     assert runs[True].energy <= runs[False].energy * (1 + 1e-12)
+
+
+def _run_at_construction(seed: int = 1, max_rounds: int = 8) -> _Run:
+    """A run holding the first construction as its incumbent, ready for :meth:`_Run.lns`."""
+    cell = generate_cell(ALTERNATIVES, seed)
+    assert cell.cycle_time is not None
+    graph = build_graph(cell)
+    first = _constructions(graph, relaxation=False)
+    assert first.energy is not None and first.outcome.schedule is not None
+    energy = measured_energy(graph)
+    state = _State(time.perf_counter(), None)
+    state.offer(first.energy, list(first.outcome.solve.values), first.outcome.schedule, "first")
+    data: Future[dict] = Future()
+    data.set_result(energy)
+    options = AnytimeOptions(time_limit=60.0, max_rounds=max_rounds, initial_free=8)
+    run = _Run(graph, options, Interrupt(), state, data)
+    run.cycle_time = cell.cycle_time
+    run.master = _master(graph, cell.cycle_time, energy, graph.collision_zones)
+    return run
+
+
+@pytest.mark.parametrize("proven", [False, True])
+def test_neighbourhood_out_of_time_frees_half_as_many_next_time(proven: bool) -> None:
+    """Every neighbourhood cut short with nothing better (a stub solve): the next one of the
+    same robot, pair or windows frees at most half as many integers (at least 4), by the
+    rule replayed here; then, proven optimal, each such cap grows by half plus one."""
+    run = _run_at_construction()
+    drawn: list[tuple[object, ...]] = []
+    freed: list[int] = []
+    draw = run.neighbourhood
+
+    def recorded(rng: random.Random, size: int) -> tuple:
+        label, key, free, moving = draw(rng, size)
+        drawn.append(key)
+        return label, key, free, moving
+
+    def cut_short(incumbent, free, until, moving=None, schedule=None, cap=None):  # type: ignore[no-untyped-def]
+        freed.append(len(free))
+        return None, False
+
+    run.neighbourhood = recorded  # type: ignore[method-assign]
+    run.solve_neighbourhood = cut_short  # type: ignore[method-assign]
+    run.lns(time.perf_counter() + 60.0)
+    # the first round frees the idle modes (a fixed neighbourhood, not drawn)
+    keys = ([("idle",)] if len(freed) > len(drawn) else []) + drawn
+    assert len(keys) == len(freed) == 8
+    caps: dict[tuple[object, ...], int] = {}
+    for key, count in zip(keys, freed, strict=True):
+        if key in caps:
+            assert count <= caps[key]
+        caps[key] = max(4, count // 2)
+    assert run.size_of == caps
+    assert len(set(keys)) < len(keys)  # some key drawn again: its cap applied
+    if proven:
+        run.solve_neighbourhood = lambda *a, **k: (None, True)  # type: ignore[method-assign]
+        before = dict(run.size_of)
+        drawn.clear()
+        run.rounds = 0
+        run.options = replace(run.options, max_rounds=1)
+        run.lns(time.perf_counter() + 60.0)
+        key = drawn[0] if drawn else ("idle",)
+        expected = dict(before)
+        if key in before:
+            expected[key] = int(before[key] * 1.5) + 1
+        assert run.size_of == expected
+
+
+def test_relaxation_in_the_bound_thread_gives_the_same_bound() -> None:
+    """With two threads the relaxation without zones runs alongside the first schedule's
+    search: its bound is the one the single-thread run gets (the same solve, rel 1e-9),
+    and both runs' schedules pass the checker."""
+    cell = generate_cell(ALTERNATIVES, 2)
+    graph = build_graph(cell)
+    one = _constructions(graph)
+    two = optimise_anytime(
+        graph, cell.cycle_time, None, AnytimeOptions(time_limit=60.0, threads=2, max_rounds=0)
+    )
+    bounds = [
+        [p.bound for p in run.history if p.source == "relaxation without zones"]
+        for run in (one, two)
+    ]
+    assert len(bounds[0]) == 1 and bounds[0][0] is not None
+    if bounds[1]:  # the full MILP may have raised the bound past it first
+        assert bounds[1] == pytest.approx(bounds[0], rel=1e-9)
+    for run in (one, two):
+        assert_checked(graph, run)
+
+
+def test_no_first_schedule_ends_the_parallel_relaxation() -> None:
+    """At a third of the cell's cycle time no schedule exists: the two-thread run says so
+    and leaves no solve running (the relaxation in the bound thread is stopped with it)."""
+    cell = generate_cell(ALTERNATIVES, 1)
+    assert cell.cycle_time is not None
+    graph = build_graph(cell)
+    result = optimise_anytime(
+        graph, cell.cycle_time / 3, None, AnytimeOptions(time_limit=30.0, threads=2)
+    )
+    assert result.outcome.schedule is None
+    assert result.stopped == "no schedule"
+    assert not solves_running()
