@@ -264,6 +264,13 @@ class Interrupt:
         """Whether :meth:`interrupt` was called."""
         return self._flag.is_set()
 
+    def linked(self) -> Interrupt:
+        """A new switch that this one also sets (now, if set already); setting it leaves
+        this one alone (e.g. to stop one part of a run early)."""
+        child = Interrupt()
+        self._attach(child)
+        return child
+
     def _attach(self, solver_interrupter: Any) -> None:
         with self._lock:
             self._attached.append(solver_interrupter)

@@ -1333,10 +1333,9 @@ def optimise_anytime(
     # MILP; the search waits for the relaxation's alternatives (so they enter it at the
     # same point in every run)
     relaxed: Future[dict[tuple[str, int, int], float] | None] = Future()
-    relaxation_stop = Interrupt()  # also ends it when the search finds no first schedule
-    interrupt._attach(relaxation_stop)
+    relaxation_stop = interrupt.linked()  # also ends it when there is no first schedule
     constructed = threading.Event()
-    bound_started: list[threading.Thread] = []
+    bound_started = threading.Event()
 
     def bound(cycle: float) -> None:
         try:
@@ -1354,12 +1353,11 @@ def optimise_anytime(
             run.full_solve(run.remaining(), state.values)
 
     def start_bound(cycle: float) -> None:
-        if parallel_bound and not bound_started and not interrupt.is_set:
-            thread = threading.Thread(
+        if parallel_bound and not bound_started.is_set() and not interrupt.is_set:
+            bound_started.set()
+            threading.Thread(
                 target=guarded(lambda: bound(cycle)), name="anytime-bound", daemon=True
-            )
-            bound_started.append(thread)
-            thread.start()
+            ).start()
 
     def search() -> None:
         if cycle_time is not None and relax is None:
@@ -1373,7 +1371,7 @@ def optimise_anytime(
         if state.values is None or interrupt.is_set:
             return
         if use_relaxation:
-            if bound_started:
+            if bound_started.is_set():
                 choices = relaxed.result()
             else:
                 assert run.cycle_time is not None  # a first schedule has one

@@ -61,6 +61,17 @@ def test_hint_keeps_the_optimum(name: str) -> None:
     assert hinted.objective == pytest.approx(plain.objective)
 
 
+def test_linked_interrupt_follows_its_parent_only() -> None:
+    parent = Interrupt()
+    child = parent.linked()
+    child.interrupt()
+    assert child.is_set and not parent.is_set
+    other = parent.linked()
+    parent.interrupt()
+    assert other.is_set
+    assert parent.linked().is_set  # linked after the fact: set at once
+
+
 def test_interrupt_before_the_solve_stops_it() -> None:
     backend = get_backend("scip")
     assert isinstance(backend, MathOptBackend)
