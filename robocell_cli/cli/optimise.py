@@ -346,10 +346,15 @@ def run_anytime_command(
         )
     problems = []
     if outcome.schedule is None:
+        advice = "raise --time-limit"
+        if cycle is None and relax is None and model.cycle_time is not None:
+            # the time optimum over every alternative is what ran out of time: the cell's
+            # own cycle time skips it (first schedule from the default choices)
+            advice += f", or optimise at the cell's cycle time: --cycle {model.cycle_time:g}"
         problems.append(
             result.failure
             if outcome.status.value == "infeasible"
-            else f"no schedule found ({result.stopped}); raise --time-limit"
+            else f"no schedule found ({result.stopped}); {advice}"
         )
     elif outcome.check is not None and not outcome.check.ok:
         problems += [f"checker: {v}" for v in outcome.check.violations]

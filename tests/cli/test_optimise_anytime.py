@@ -74,6 +74,21 @@ def test_anytime_infeasible_cycle_exit_1() -> None:
     assert json.loads(result.stdout)["stopped"] == "no schedule"
 
 
+def test_no_schedule_in_time_suggests_the_cells_own_cycle_time(tmp_path: Path) -> None:
+    """A generated 5-robot cell with 0.3 s: the time optimum over its alternatives runs out
+    of its share; the error names the cell's own cycle time as --cycle (no traceback)."""
+    from robocell_cli.generator import GeneratorParameters, generate_cell
+
+    cell = generate_cell(GeneratorParameters(robots=5), 1)
+    path = tmp_path / "cell.yaml"
+    path.write_text(to_yaml(cell.model_dump(by_alias=True, exclude_none=True)))
+    result = runner.invoke(app, ["optimise", str(path), "--anytime", "--time-limit", "0.3"])
+    assert result.exit_code == 1
+    assert cell.cycle_time is not None
+    assert f"--cycle {cell.cycle_time:g}" in result.stderr
+    assert "Traceback" not in result.output
+
+
 @pytest.mark.slow
 @pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
 def test_ctrl_c_writes_the_best_schedule_so_far(tmp_path: Path) -> None:
