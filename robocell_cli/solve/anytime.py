@@ -94,7 +94,7 @@ from robocell_cli.milp.backends import (
 )
 from robocell_cli.milp.build import BuiltModel, build_energy_milp, build_time_milp
 from robocell_cli.milp.extract import read_schedule
-from robocell_cli.milp.model import Expr, LinearModel
+from robocell_cli.milp.model import Constraint, Expr, LinearModel
 from robocell_cli.milp.result import SolveResult, SolveStatus
 from robocell_cli.schedule import Schedule
 from robocell_cli.schedule.energy import total_energy
@@ -281,6 +281,8 @@ class _Master:
     """Indices of the integer variables."""
     vertices_of: dict[int, frozenset[int]]
     """Integer variable -> the graph vertices whose variables share its rows."""
+    robots_of: dict[int, frozenset[int]]
+    """Integer variable -> the robots of those vertices."""
     zone_of: dict[int, Resolution]
     """Order variable -> its collision resolution."""
     idle_pick: dict[int, bool]
@@ -365,6 +367,7 @@ def _master(
         energy,
         integers,
         vertices_of,
+        {k: frozenset(graph.vertices[v].robot for v in vs) for k, vs in vertices_of.items()},
         zone_of,
         idle_pick,
         dict(robot_vars),
@@ -490,8 +493,10 @@ def _neighbourhood_model(
                 terms[column_of[k]] = c
             else:
                 fixed_part += c * incumbent[k]
+        # a new Constraint, not dataclasses.replace: this runs for every row of every
+        # neighbourhood (replace took 3.6 of 84 profiled seconds of an L s1 search)
         sub.constraints.append(
-            replace(row, terms=terms, lb=row.lb - fixed_part, ub=row.ub - fixed_part)
+            Constraint(row.name, terms, row.lb - fixed_part, row.ub - fixed_part)
         )
     objective = model.objective
     constant = objective.constant + sum(
@@ -1029,8 +1034,9 @@ class _Run:
 
     def neighbourhood(
         self, rng: random.Random, size: int
-    ) -> tuple[str, tuple[object, ...], set[int], frozenset[int] | None]:
-        """A neighbourhood: its name, its kind's key (a robot, a pair, windows), the
+    ) -> tuple[str, tuple[object, ...] | None, set[int], frozenset[int] | None]:
+        """A neighbourhood: its name, its kind's key (a robot, a pair, windows; ``None``
+        for the whole model), the
         integer variables it frees (about ``size``, fewer where that key's neighbourhoods
         ran out of time before: see :attr:`size_of`) and the robots whose timing may change
         with them (``None``: every robot).
@@ -1042,12 +1048,9 @@ class _Run:
         assert master is not None and self.state.schedule is not None
         graph = self.graph
         if size >= len(master.integers):
-            return "whole model", ("whole",), set(master.integers), None
+            return "whole model", None, set(master.integers), None
         kind = rng.choice(("robot", "pair", "window"))
-        robots_of = {
-            k: frozenset(graph.vertices[v].robot for v in vs)
-            for k, vs in master.vertices_of.items()
-        }
+        robots_of = master.robots_of
         if kind == "window":
             schedule = self.state.schedule
             omega = schedule.cycle_time
@@ -1129,10 +1132,10 @@ class _Run:
                 return
             if not master.integers:
                 return
-            key: tuple[object, ...]
+            key: tuple[object, ...] | None  # the size_of key (None: not drawn, no cap)
             if self.rounds == 0 and master.idle_pick:
                 # first the idle modes alone: every pick free, every zone side kept
-                label, key, free, moving = "idle modes", ("idle",), set(master.idle_pick), None
+                label, key, free, moving = "idle modes", None, set(master.idle_pick), None
             else:
                 label, key, free, moving = self.neighbourhood(rng, size)
             incumbent = self.state.values
@@ -1152,11 +1155,11 @@ class _Run:
             better = result is not None and result.objective < best - 1e-9 * max(abs(best), 1.0)
             if better and result is not None and self._accept(result, f"LNS {label}"):
                 self.improvements += 1
-            if proven and key in self.size_of:
+            if key is not None and proven and key in self.size_of:
                 # grown back like the overall size (at once to the old size, the same cap
                 # could be hit again)
                 self.size_of[key] = int(self.size_of[key] * 1.5) + 1
-            elif not proven and not better:
+            elif key is not None and not proven and not better:
                 # out of time (or nodes) with nothing better: that key's next neighbourhood
                 # frees half as many (drawn again, the same hard sub-MILP would eat the
                 # same cap; on L s1 one robot's did, four times over)

@@ -169,7 +169,7 @@ def test_neighbourhood_out_of_time_frees_half_as_many_next_time(proven: bool) ->
     same robot, pair or windows frees at most half as many integers (at least 4), by the
     rule replayed here; then, proven optimal, each such cap grows by half plus one."""
     run = _run_at_construction()
-    drawn: list[tuple[object, ...]] = []
+    drawn: list[tuple[object, ...] | None] = []
     freed: list[int] = []
     draw = run.neighbourhood
 
@@ -186,15 +186,17 @@ def test_neighbourhood_out_of_time_frees_half_as_many_next_time(proven: bool) ->
     run.solve_neighbourhood = cut_short  # type: ignore[method-assign]
     run.lns(time.perf_counter() + 60.0)
     # the first round frees the idle modes (a fixed neighbourhood, not drawn)
-    keys = ([("idle",)] if len(freed) > len(drawn) else []) + drawn
+    keys = ([None] if len(freed) > len(drawn) else []) + drawn
     assert len(keys) == len(freed) == 8
-    caps: dict[tuple[object, ...], int] = {}
+    caps: dict[tuple[object, ...] | None, int] = {}
     for key, count in zip(keys, freed, strict=True):
+        if key is None:  # not drawn: no cap kept
+            continue
         if key in caps:
             assert count <= caps[key]
         caps[key] = max(4, count // 2)
     assert run.size_of == caps
-    assert len(set(keys)) < len(keys)  # some key drawn again: its cap applied
+    assert len(set(drawn)) < len(drawn)  # some key drawn again: its cap applied
     if proven:
         run.solve_neighbourhood = lambda *a, **k: (None, True)  # type: ignore[method-assign]
         before = dict(run.size_of)
@@ -202,7 +204,7 @@ def test_neighbourhood_out_of_time_frees_half_as_many_next_time(proven: bool) ->
         run.rounds = 0
         run.options = replace(run.options, max_rounds=1)
         run.lns(time.perf_counter() + 60.0)
-        key = drawn[0] if drawn else ("idle",)
+        key = drawn[0] if drawn else None
         expected = dict(before)
         if key in before:
             expected[key] = int(before[key] * 1.5) + 1
