@@ -363,17 +363,50 @@ PHYSICS_TABLES = (
 )
 
 
+PHYSICS_ENERGY_RTOL = 1e-3
+"""A physics figure in kJ or J: within 0.1 % (the outputs test's energy tolerance,
+tests/fixtures/outputs/README.md) plus half a unit of its last digit."""
+PHYSICS_PCT_ATOL = 0.2
+"""A physics percentage: within 0.2 points (a ratio of two energies each within 0.1 %)."""
+PHYSICS_CYCLE_ATOL_S = 0.02
+"""A physics cycle time: within one collision sample, 0.02 s."""
+
+
+def shown_about(text: str, value: str, column: str) -> bool:
+    """Whether the doc's ``text`` shows the tool's ``value`` (both as printed) within the
+    physics tolerance of ``column``'s kind (kJ / J, %, s; others exactly)."""
+    clean = [t.strip().replace(",", "").replace(" %", "") for t in (text, value)]
+    if column in ("cell", "type") or "-" in (clean[0], clean[1]):
+        return clean[0] == clean[1]
+    doc, tool = (float(t) for t in clean)
+    decimals = len(clean[0].split(".")[1]) if "." in clean[0] else 0
+    half = 0.5 * 10.0**-decimals + 1e-9
+    if column.endswith(("_kJ", "_J")):
+        return abs(doc - tool) <= PHYSICS_ENERGY_RTOL * abs(tool) + half
+    if column.endswith("_pct"):
+        return abs(doc - tool) <= PHYSICS_PCT_ATOL + half
+    if column.endswith("_s"):
+        return abs(doc - tool) <= PHYSICS_CYCLE_ATOL_S + half
+    return doc == tool
+
+
 def verify_physics_tables(
     tmp_path: Path, done: subprocess.CompletedProcess[str], block: Block
 ) -> None:
-    """physics-turntable's rows of the physics section's Tables 5.1-5.4, as written."""
+    """physics-turntable's rows of the physics section's Tables 5.1-5.4 show what the tool
+    wrote, within the physics tolerances (:func:`shown_about`): the loop's path, and so its
+    last digits, depend on the processor."""
     written = (tmp_path / "repo" / "out" / "tables.md").read_text()
     doc = _doc("docs/experiments.md")
     physics = doc[doc.index("## Physics cells, with the estimator (E2)") :]
     for heading in PHYSICS_TABLES:
         ours = markdown_table(written, heading.removeprefix("#"))
         rows = [r for r in markdown_table(physics, heading) if r["cell"] == "physics-turntable"]
-        assert rows and rows == ours, heading
+        assert rows and len(rows) == len(ours), heading
+        for row, tool in zip(rows, ours, strict=True):
+            assert row.keys() == tool.keys(), heading
+            off = {k: (row[k], tool[k]) for k in row if not shown_about(row[k], tool[k], k)}
+            assert not off, (heading, off)
 
 
 def verify_solver_first(

@@ -13,6 +13,7 @@ its waiting power is that vertex's ``wait_power.after``.
 from __future__ import annotations
 
 import itertools
+from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -212,6 +213,16 @@ class Resolution:
                 self.first_window,
             )
         return self
+
+
+def canonical_cuts(resolutions: Iterable[Resolution]) -> list[Resolution]:
+    """``resolutions`` normalised, without duplicates, in one fixed order (sorted).
+
+    The MILP builders add collision rows in this order and the loop reports its cuts in it,
+    so a set of cuts gives the same model (and the same schedule) however the simulations
+    that found them were ordered.
+    """
+    return sorted({r.normalised() for r in resolutions})
 
 
 @dataclass(frozen=True)

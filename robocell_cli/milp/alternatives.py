@@ -18,6 +18,7 @@ from robocell_cli.cell.graph import (
     Choice,
     Resolution,
     RobotCycle,
+    canonical_cuts,
     compatible_position_pairs,
 )
 from robocell_cli.milp.constraints import IdleOptionLike, TangentCut
@@ -312,7 +313,7 @@ def energy_paths(
                 y = choices.path[(i, p.index)]
                 tag = f"{v.name},{p.index}"
                 dm = model.add_var(f"path_movement[{tag}]", 0.0, p.dm_max)
-                e = model.add_var(f"path_energy[{tag}]", 0.0)
+                e = model.add_var(f"path_energy[{tag}]", 0.0, energy=True)
                 model.add_le(f"path_dm_min[{tag}]", y * p.dm_min, dm)
                 model.add_le(f"path_dm_max[{tag}]", dm, y * p.dm_max)
                 for k, cut in enumerate(path_cuts[(i, p.index)]):
@@ -515,7 +516,7 @@ def conditional_resolutions(
     FC1-FC3), which is no longer than the phase, so the same M holds.
     """
     eps = graph.safety_gap
-    for res in dict.fromkeys(r.normalised() for r in resolutions):
+    for res in canonical_cuts(resolutions):
         order = add_order_variable(model, graph, xs, res)
         (a_i, b_i), (a_j, b_j) = resolution_parts(xs, res)
         off = Expr.of(2.0) - choices.selected(res.first, res.first_choice)

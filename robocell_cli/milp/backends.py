@@ -13,7 +13,11 @@ CP-SAT is not offered: through MathOpt it returned wrong answers on these MILPs 
 optimal (time MILPs reported infeasible or stuck at the bound on tau, energies 0.1-0.5 %
 above the optimum), its handling of continuous variables being approximate.
 
-Every backend is deterministic by default: one thread and a fixed random seed.
+Every backend is deterministic by default: one thread and a fixed random seed.  The energy
+data of a model (the objective, and the rows of its movement energies) reaches the solver
+rounded to :data:`SOLVER_SIGNIFICANT_BITS` significant bits (:func:`solver_numbers`), so that
+a cell gives the same answer on every processor (docs/model.md, "Same answer on every
+processor").
 
 Solvers are silent and interruptible (docs/reliability.md): while one runs, file descriptors
 1 and 2 point at ``/dev/null`` (:func:`silenced_output`; HiGHS prints to stdout from C++
@@ -37,6 +41,8 @@ from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any, Protocol
+
+import numpy as np
 
 from robocell_cli.errors import BackendError as BackendError
 from robocell_cli.milp.model import LinearModel
@@ -470,6 +476,43 @@ class MathOptBackend:
         )
 
 
+SOLVER_SIGNIFICANT_BITS = 30
+"""Significant bits of the energy data a solver is given: the objective's coefficients and
+constant, and the coefficients and bounds of every row that holds a movement energy
+(the tangents, eq. 3.37).  A relative rounding of at most 2**-30 (about 9e-10).
+
+Why: a physics cell's energy data is computed with BLAS (least-squares fits, convex
+envelopes, the estimator), whose kernels differ by processor (AVX-512 on Intel, AVX2 on
+AMD), so the same cell gives energy coefficients that differ by up to 4e-12 relative
+(median 1e-14; measured on the physics cells' MILPs under two OpenBLAS kernels of one
+machine).  SCIP's choice among equally good schedules follows those last bits, and the
+loop's next simulation then finds other collisions: the answers differed by 0.02 %.
+Rounded to a grid of 1e-9 to 2e-9 relative (over 200 times the largest difference seen) the
+numbers are the same under both kernels, and so were the six physics runs' documents.
+The time structure (durations, windows, the cycle time) is left exact: it is the same on
+every processor, and rounding it would break the tightness of the energy MILP at the time
+optimum.  1e-9 of an energy is far below every tolerance that reads one (the checker's
+1e-6, the tangents' 0.1 %)."""
+
+
+def solver_numbers(values: Sequence[float]) -> list[float]:
+    """``values`` rounded to :data:`SOLVER_SIGNIFICANT_BITS` significant bits (to nearest,
+    ties to even; zero and infinities unchanged).
+
+    Exact IEEE operations only (frexp, a power-of-two scaling, rint, ldexp), so the result
+    is the same on every processor for the same input.
+    """
+    array = np.asarray(values, dtype=float)
+    if array.size == 0:
+        return []
+    finite = np.isfinite(array)
+    mantissa, exponent = np.frexp(np.where(finite, array, 0.0))
+    scale = float(1 << SOLVER_SIGNIFICANT_BITS)
+    rounded = np.ldexp(np.rint(mantissa * scale) / scale, exponent)
+    out: list[float] = np.where(finite, rounded, array).tolist()
+    return out
+
+
 def _model_proto(model: LinearModel, bounds: dict[int, tuple[float, float]]) -> Any:
     """MathOpt's ``ModelProto`` of ``model``, with ``bounds`` replacing variables' bounds.
 
@@ -477,7 +520,7 @@ def _model_proto(model: LinearModel, bounds: dict[int, tuple[float, float]]) -> 
     model, whose per-term objects took ten times as long (1.1 s against 0.11 s for the
     24,783 rows of a 12-robot master): the anytime solve translates a model for every
     neighbourhood.  Variable and row ids are the model's indices; zero coefficients are
-    left out.
+    left out; the energy data is rounded (:data:`SOLVER_SIGNIFICANT_BITS`).
     """
     from ortools.math_opt import model_pb2  # lazy, with mathopt
 
@@ -495,29 +538,37 @@ def _model_proto(model: LinearModel, bounds: dict[int, tuple[float, float]]) -> 
     variables.names.extend([v.name for v in model.variables])
     rows = proto.linear_constraints
     rows.ids.extend(range(len(model.constraints)))
-    rows.lower_bounds.extend([c.lb for c in model.constraints])
-    rows.upper_bounds.extend([c.ub for c in model.constraints])
-    rows.names.extend([c.name for c in model.constraints])
+    energy = {i for i, v in enumerate(model.variables) if v.energy}
+    lower_rows = [c.lb for c in model.constraints]
+    upper_rows = [c.ub for c in model.constraints]
     row_ids: list[int] = []
     column_ids: list[int] = []
     coefficients: list[float] = []
     for r, c in enumerate(model.constraints):
         # the matrix is row-major with ascending columns within a row
-        for i, k in sorted(c.terms.items()):
-            if k:
-                row_ids.append(r)
-                column_ids.append(i)
-                coefficients.append(k)
+        terms = sorted((i, k) for i, k in c.terms.items() if k)
+        if energy and any(i in energy for i, _ in terms):
+            lower_rows[r], upper_rows[r] = solver_numbers([c.lb, c.ub])
+            terms = list(
+                zip([i for i, _ in terms], solver_numbers([k for _, k in terms]), strict=True)
+            )
+        for i, k in terms:
+            row_ids.append(r)
+            column_ids.append(i)
+            coefficients.append(k)
+    rows.lower_bounds.extend(lower_rows)
+    rows.upper_bounds.extend(upper_rows)
+    rows.names.extend([c.name for c in model.constraints])
     matrix = proto.linear_constraint_matrix
     matrix.row_ids.extend(row_ids)
     matrix.column_ids.extend(column_ids)
     matrix.coefficients.extend(coefficients)
     objective = proto.objective
     objective.maximize = model.sense == "max"
-    objective.offset = model.objective.constant
+    objective.offset = solver_numbers([model.objective.constant])[0]
     terms = sorted((i, k) for i, k in model.objective.terms.items() if k)
     objective.linear_coefficients.ids.extend([i for i, _ in terms])
-    objective.linear_coefficients.values.extend([k for _, k in terms])
+    objective.linear_coefficients.values.extend(solver_numbers([k for _, k in terms]))
     return proto
 
 

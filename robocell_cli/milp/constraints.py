@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping, Sequence
 from typing import Protocol
 
-from robocell_cli.cell.graph import CellGraph, GraphLink, Resolution
+from robocell_cli.cell.graph import CellGraph, GraphLink, Resolution, canonical_cuts
 from robocell_cli.milp.model import Expr, LinearModel
 from robocell_cli.milp.variables import (
     Frame,
@@ -188,7 +188,7 @@ def collision_resolutions(
     ``f = (0, 1)``, the rule above unchanged).
     """
     eps = graph.safety_gap
-    for res in dict.fromkeys(r.normalised() for r in resolutions):
+    for res in canonical_cuts(resolutions):
         order = add_order_variable(model, graph, xs, res)
         (a_i, b_i), (a_j, b_j) = resolution_parts(xs, res)
         tag = graph.describe(res)

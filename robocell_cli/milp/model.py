@@ -92,6 +92,9 @@ class VariableSpec:
     lb: float
     ub: float
     integer: bool
+    energy: bool = False
+    """A movement energy (J, eq. 3.37's E_i): the rows that hold it carry energy data, which
+    reaches a solver rounded (:func:`robocell_cli.milp.backends.solver_numbers`)."""
 
 
 @dataclass(frozen=True)
@@ -115,12 +118,18 @@ class LinearModel:
     sense: Literal["min", "max"] = "min"
 
     def add_var(
-        self, name: str, lb: float = 0.0, ub: float = math.inf, integer: bool = False
+        self,
+        name: str,
+        lb: float = 0.0,
+        ub: float = math.inf,
+        integer: bool = False,
+        *,
+        energy: bool = False,
     ) -> Var:
-        """Add a variable and return it."""
+        """Add a variable and return it (``energy``: see :attr:`VariableSpec.energy`)."""
         if lb > ub:
             raise ValueError(f"variable {name}: lower bound {lb} above upper bound {ub}")
-        self.variables.append(VariableSpec(name, lb, ub, integer))
+        self.variables.append(VariableSpec(name, lb, ub, integer, energy))
         return Var(len(self.variables) - 1, name)
 
     def _add(self, name: str, expr: Expr, lb: float, ub: float) -> None:

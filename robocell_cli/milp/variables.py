@@ -118,7 +118,7 @@ def add_schedule_variables(
 
         energy = None
         if with_energy and not v.is_dummy:
-            energy = model.add_var(f"energy[{tag}]", 0.0)
+            energy = model.add_var(f"energy[{tag}]", 0.0, energy=True)
         out.append(
             VertexVariables(
                 start=var("start", start_ub, start_lb),

@@ -576,7 +576,8 @@ def _loop(
             outcome,
             stop_reason=stop,
             iterations=tuple(history),
-            resolutions=tuple(known_cuts),
+            # a set, reported in one order whatever order the simulations found it in
+            resolutions=tuple(sorted(dict.fromkeys(known_cuts))),
             graph=graph,
         )
 
