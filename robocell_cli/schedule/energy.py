@@ -26,7 +26,7 @@ from robocell_cli.energy.sources import (
     position_idle_options,
 )
 from robocell_cli.schedule.model import Schedule, ScheduledVertex
-from robocell_cli.schedule.timeline import cycle_of, wrap
+from robocell_cli.schedule.timeline import cycle_of, time_tolerance, wrap
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -292,7 +292,8 @@ def power_curve(
     -------
     PowerCurve
         Its integral equals :func:`evaluate`'s total (profiles at the chosen durations plus
-        the waits at their powers).
+        the waits at their powers) up to the time tolerance times the power: breakpoints
+        within :func:`~robocell_cli.schedule.timeline.time_tolerance` of each other are one.
 
     Raises
     ------
@@ -313,13 +314,24 @@ def power_curve(
                 pieces.append((x0, x1, watts))
                 breaks.update((x0, x1))
         per_robot.append(pieces)
-    times = np.array(sorted(breaks), dtype=np.float64)
-    position = {float(x): k for k, x in enumerate(times)}
+    # breakpoints closer than the time tolerance are one instant: two robots' phases that
+    # meet there (up to float noise) would otherwise leave a sliver of an interval, drawn
+    # as a spike of the total that no robot's power shows
+    tol = time_tolerance(omega)
+    clusters: list[list[float]] = []
+    for x in sorted(breaks):
+        if clusters and x - clusters[-1][0] <= tol:
+            clusters[-1].append(x)
+        else:
+            clusters.append([x])
+    kept = [omega if c[-1] == omega else c[0] for c in clusters]  # 0 and omega stay
+    snapped = {x: k for k, c in enumerate(clusters) for x in c}
+    times = np.array(kept, dtype=np.float64)
     robots: dict[str, FloatArray] = {}
     for rc, pieces in zip(graph.robots, per_robot, strict=True):
         values = np.zeros(times.size - 1, dtype=np.float64)
         for x0, x1, watts in pieces:
-            values[position[x0] : position[x1]] += watts
+            values[snapped[x0] : snapped[x1]] += watts
         robots[rc.name] = values
     total = np.sum(np.array(list(robots.values())), axis=0)
     return PowerCurve(times=times, robots=robots, total=total)

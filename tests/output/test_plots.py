@@ -332,6 +332,37 @@ def test_profiles_panels_cuts_and_chosen(
     assert tagged(fig, "samples") == []  # the cell has polynomials, no samples
 
 
+def test_profiles_draw_the_chosen_path_and_the_others_faintly() -> None:
+    """Issue 27: on assembly-free-order the schedule takes S1 via ``S2-S1`` and S2 via
+    ``S3-S2``, not their first paths; each panel's curve is the chosen path's profile (its
+    points lie on it), the chosen marker sits on that curve, and the two other paths are
+    drawn faintly."""
+    import robocell_cli as rc
+
+    result = rc.optimise(load_cell(example("assembly-free-order")))
+    assert result.schedule is not None and result.graph is not None
+    energies = result.energy_model.vertices
+    fig = plots.profiles(energies, result.graph, result.schedule)
+    curves = {name: line for (name,), line in tagged(fig, "curve")}
+    marks = {name: line for (name,), line in tagged(fig, "chosen")}
+    others = Counter(fields[0] for fields, _ in tagged(fig, "other-path"))
+    chosen_not_first = 0
+    for ve in energies.values():
+        if not ve.paths:
+            continue
+        sv = result.schedule.vertex(ve.name)
+        (path,) = [p for p in ve.paths if p.label == sv.path]
+        chosen_not_first += path is not ve.paths[0]
+        x = np.asarray(curves[ve.name].get_xdata(), dtype=float)
+        y = np.asarray(curves[ve.name].get_ydata(), dtype=float)
+        assert np.allclose(y, path.profile(x), rtol=1e-12)
+        assert (x[0], x[-1]) == pytest.approx(path.profile.domain)
+        (mx,), (my,) = marks[ve.name].get_xdata(), marks[ve.name].get_ydata()
+        assert mx == pytest.approx(sv.movement) and my == pytest.approx(path.profile(mx))
+        assert others[ve.name] == len(ve.paths) - 1
+    assert chosen_not_first == 2  # S1 and S2; S3 and A-stand take their first paths
+
+
 def test_profiles_samples(
     fig21: CellGraph, energies: dict[int, VertexEnergy], turntable: tuple[CellGraph, Schedule]
 ) -> None:
@@ -393,6 +424,31 @@ def test_power_phases(
     assert curve.robots["A"][mid] == pytest.approx(ve.profile(a1.movement) / a1.movement)
     assert curve.robots["A"][-1] == pytest.approx(520.0)
     assert np.sum(np.array(list(curve.robots.values())), axis=0) == pytest.approx(curve.total)
+
+
+def test_power_total_has_no_sliver_where_phases_meet_up_to_float_noise() -> None:
+    """Issue 27: figure-2-1 at +15 % (cycle 13.8 s) has a robot whose last phase ends at
+    13.799999999999997 s, 3e-15 s before the cycle's end; that sliver was an interval of
+    its own on which the drawn total dipped by 520 W (the robot's P_W), a spike that no
+    stacked area shows.  Breakpoints within the time tolerance are one instant, the drawn
+    total equals the sum of the areas on every interval, and the integral is unchanged
+    (rel 1e-9)."""
+    import robocell_cli as rc
+    from robocell_cli.schedule.timeline import time_tolerance
+
+    result = rc.optimise(load_cell(example("figure-2-1")), rc.OptimiseOptions(relax=15))
+    assert result.schedule is not None and result.graph is not None
+    energies = result.energy_model.vertices
+    curve = plots.power_curve(result.graph, result.schedule, energies)
+    assert np.min(np.diff(curve.times)) > time_tolerance(result.schedule.cycle_time)
+    assert curve.times[-1] == result.schedule.cycle_time
+    stacked = np.sum(np.array(list(curve.robots.values())), axis=0)
+    assert np.array_equal(stacked, curve.total)
+    fig = plots.power(result.graph, result.schedule, energies)
+    line = total_line(fig)
+    drawn = np.asarray(line.get_ydata(), dtype=float)[:-1]
+    assert np.allclose(drawn, stacked, rtol=1e-12)
+    assert step_integral(line) == pytest.approx(result.energy.evaluated, rel=1e-9)
 
 
 def test_power_free_phase_and_initial_wait(

@@ -11,7 +11,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from robocell_cli.cell.graph import CellGraph
-from robocell_cli.energy.sources import VertexEnergy
+from robocell_cli.energy.sources import PathEnergy, VertexEnergy
 from robocell_cli.output.plots.style import BLACK, BLUE, GREY, VERMILLION, padded, style, tag
 from robocell_cli.schedule import Schedule
 
@@ -38,7 +38,9 @@ def profiles(
 
     Each panel shows the profile E(dm) over its domain ``[dm_min, dm_max]``, the measured
     samples, the tangent cuts of the energy MILP as thin lines, and the duration the
-    schedule chose as a marker on the curve.
+    schedule chose as a marker on the curve.  For a vertex with alternative paths the
+    curve and cuts are those of the path the schedule chose (the first path without a
+    schedule), the other paths' profiles drawn faintly behind it.
 
     Parameters
     ----------
@@ -84,10 +86,17 @@ def profiles(
         handles = [
             Line2D([], [], color=BLUE, linewidth=1.5, label="profile E(dm)"),
             Line2D([], [], color=GREY, linewidth=0.6, label="tangent cuts"),
-            Line2D(
-                [], [], color=BLACK, marker="o", linestyle="none", markersize=4, label="samples"
-            ),
         ]
+        if any(points.get(energies[i].name) for i in order):
+            handles.append(
+                Line2D(
+                    [], [], color=BLACK, marker="o", linestyle="none", markersize=4, label="samples"
+                )
+            )
+        if any(len(energies[i].paths) > 1 for i in order):
+            handles.append(
+                Line2D([], [], color=BLUE, alpha=0.25, linewidth=0.8, label="other paths")
+            )
         if schedule is not None:
             handles.append(
                 Line2D([], [], color=VERMILLION, marker="D", linestyle="none", label="chosen")
@@ -96,23 +105,48 @@ def profiles(
     return fig
 
 
+def _chosen_path(ve: VertexEnergy, schedule: Schedule | None) -> PathEnergy | None:
+    """The path of an alternatives vertex the schedule chose (its first without one)."""
+    if not ve.paths:
+        return None
+    label = schedule.vertex(ve.name).path if schedule is not None else None
+    return next((p for p in ve.paths if p.label == label), ve.paths[0])
+
+
 def _profile_panel(
     ax: Axes, ve: VertexEnergy, points: Sequence[tuple[float, float]], schedule: Schedule | None
 ) -> None:
-    lo, hi = ve.profile.domain
+    path = _chosen_path(ve, schedule)
+    profile = path.profile if path is not None else ve.profile
+    cuts = path.cuts if path is not None else ve.cuts
+    others = [p for p in ve.paths if p is not path]
+    lo, hi = profile.domain
     t = np.linspace(lo, hi, 200 if hi > lo else 1)
-    e = np.asarray(ve.profile(t), dtype=np.float64)
+    e = np.asarray(profile(t), dtype=np.float64)
     xs = [lo, hi, *(p[0] for p in points)]
     ys = [float(np.min(e)), float(np.max(e)), *(p[1] for p in points)]
     chosen: tuple[float, float] | None = None
     if schedule is not None:
         dm = schedule.vertex(ve.name).movement
-        chosen = (dm, float(ve.profile(float(dm))))
+        chosen = (dm, float(profile(float(dm))))
         xs.append(chosen[0])
         ys.append(chosen[1])
     xlim = padded(min(xs), max(xs), 0.04)
     ylim = padded(min(ys), max(ys), 0.08)
 
+    # the other paths faintly, behind, on the chosen one's axes (clipped to them)
+    for other in others:
+        o_lo, o_hi = other.profile.domain
+        o_t = np.linspace(o_lo, o_hi, 100 if o_hi > o_lo else 1)
+        ax.plot(
+            o_t,
+            np.asarray(other.profile(o_t), dtype=np.float64),
+            color=BLUE,
+            alpha=0.25,
+            linewidth=0.8,
+            label=tag("other-path", ve.name, other.label),
+            zorder=1,
+        )
     ax.plot(
         t,
         e,
@@ -123,7 +157,7 @@ def _profile_panel(
         zorder=3,
     )
     grid = np.array([lo, hi])
-    for k, cut in enumerate(ve.cuts):
+    for k, cut in enumerate(cuts):
         ax.plot(grid, cut(grid), color=GREY, linewidth=0.6, label=tag("cut", ve.name, k), zorder=2)
     if points:
         ax.plot(
@@ -149,7 +183,9 @@ def _profile_panel(
         )
     ax.set_xlim(*xlim)
     ax.set_ylim(*ylim)
-    ax.set_title(f"{ve.name} ({len(ve.cuts)} cuts)", fontsize=9)
+    via = f" via {path.label}" if path is not None else ""
+    more = f", +{len(others)} path{'s' if len(others) != 1 else ''}" if others else ""
+    ax.set_title(f"{ve.name}{via} ({len(cuts)} cuts{more})", fontsize=9)
     ax.set_xlabel("duration (s)")
     ax.set_ylabel("energy (J)")
     ax.tick_params(labelsize=7)
