@@ -123,13 +123,15 @@ def experiment(
     if plot is not None:
         from robocell_cli.output import plots
 
-        points = [
-            (run.cycle_time, run.simulated_energy)
+        by_cell = {
+            r.cell: [
+                (label, run.cycle_time, run.simulated_energy)
+                for label, run in r.runs.items()
+                if run.cycle_time is not None and run.simulated_energy is not None
+            ]
             for r in results
-            for run in r.runs.values()
-            if run.cycle_time is not None and run.simulated_energy is not None
-        ]
-        plots.save(plots.pareto(points), plot)
+        }
+        plots.save(plots.runs(by_cell, energy="simulated energy"), plot)
     if out_dir is not None:
         write_atomic(
             out_dir / "experiment.json", json.dumps(docs, indent=2) + "\n", make_parents=True

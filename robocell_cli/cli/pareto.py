@@ -74,7 +74,9 @@ def pareto(
                     (p.cycle_time, p.simulated_energy)
                     for p in points
                     if p.simulated_energy is not None
-                ]
+                ],
+                cell=model.name,
+                energy="simulated energy",
             ),
             plot,
         )

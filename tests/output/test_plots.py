@@ -188,6 +188,30 @@ def test_gantt_one_bar_per_nonzero_phase_at_its_interval(
         )
 
 
+def test_gantt_labels_drop_the_robot_name_where_only_that_fits(tmp_path: Path) -> None:
+    """Issue 27: Bukata-style names (``Robot 0-s7`` in row ``Robot 0``) do not fit the
+    1-s bars of a 24-s cycle (34 px for 10-11 characters of 6 px), so no bar was labelled;
+    now every bar is, as ``s1`` .. ``s24`` (the row names the robot)."""
+    from robocell_cli.solve.optimise import optimise_time
+
+    names = [f"Robot 0-s{k}" for k in range(1, 25)]
+    vertices = "".join(
+        f"      - name: {n}\n        movement: {{min: 1.0, max: 1.0}}\n" for n in names
+    )
+    path = tmp_path / "long-names.yaml"
+    path.write_text(f"name: long-names\nrobots:\n  - name: Robot 0\n    vertices:\n{vertices}")
+    graph = build_graph(load_cell(path))
+    out = optimise_time(graph)
+    assert out.schedule is not None and out.schedule.cycle_time == pytest.approx(24.0)
+    fig = plots.gantt(graph, out.schedule)
+    shown = {fields[0]: text.get_text() for fields, text in tagged(fig, "name")}
+    assert shown == {n: n.removeprefix("Robot 0-") for n in names}
+    from robocell_cli.output.plots.gantt import _without_robot
+
+    assert _without_robot("B1", "B") == "1" and _without_robot("A1", "Robot 0") == "A1"
+    assert _without_robot("Robot 0", "Robot 0") == "Robot 0"
+
+
 def test_gantt_axes_title_legend_and_names(fig21: CellGraph, energy_schedule: Schedule) -> None:
     fig = plots.gantt(fig21, energy_schedule)
     (ax,) = fig.axes
@@ -231,8 +255,39 @@ def test_gantt_collision_spans(fig21: CellGraph, fast_schedule: Schedule) -> Non
     assert span.get_y() < 0.7 and span.get_y() + span.get_height() > 2.3
     assert span.get_facecolor()[0] == pytest.approx(1.0) and span.get_alpha() == 0.3
     ((_, label),) = tagged(fig, "collision-label")
-    assert label.get_text() == "7-9 s"
-    assert "collision" in {t.get_text() for t in fig.legends[0].get_texts()}
+    assert label.get_text() == "C1"
+    legend = {t.get_text() for t in fig.legends[0].get_texts()}
+    assert {"collision", "C1: B2:M x C2:M, 7-9 s"} <= legend
+
+
+def test_gantt_collision_tags_never_overlap_each_other_or_the_title() -> None:
+    """Issue 27: body-welding at full speed has six collisions, four of them starting
+    within 0.4 s of each other (11.5-11.9 s); drawn, no two tags overlap, none reaches the
+    title, each is inside the axes, and the legend describes all six."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    import robocell_cli as rc
+
+    run = rc.simulate(load_cell(example("body-welding")))
+    collisions = run.result.collisions
+    assert len(collisions) == 6
+    fig = plots.gantt(build_graph(run.cell), run.schedule, collisions)
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    renderer = canvas.get_renderer()
+    tags = [t.get_window_extent(renderer) for _, t in tagged(fig, "collision-label")]
+    assert len(tags) == 6
+    (ax,) = fig.axes
+    title = ax.title.get_window_extent(renderer)
+    inside = ax.get_window_extent(renderer)
+    for n, box in enumerate(tags):
+        assert not box.overlaps(title)
+        assert inside.x0 <= box.x0 and box.x1 <= inside.x1 + 1.0
+        assert inside.y0 <= box.y0 and box.y1 <= inside.y1
+        for other in tags[n + 1 :]:
+            assert not box.overlaps(other)
+    legend = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert sum(text.startswith("C") and ": " in text for text in legend) == 6
 
 
 def test_gantt_collision_across_cycle_end_is_split(
@@ -361,6 +416,51 @@ def test_profiles_draw_the_chosen_path_and_the_others_faintly() -> None:
         assert mx == pytest.approx(sv.movement) and my == pytest.approx(path.profile(mx))
         assert others[ve.name] == len(ve.paths) - 1
     assert chosen_not_first == 2  # S1 and S2; S3 and A-stand take their first paths
+
+
+def test_profiles_come_in_pages_of_readable_size(tmp_path: Path) -> None:
+    """Issue 27: a cell of 3 robots and 30 vertices is two pages of at most 24 panels (six
+    rows of four, 12 x 15 in), titled ``page k of 2``, written as NAME.profiles-1.png and
+    NAME.profiles-2.png; a small cell stays one NAME.profiles.png."""
+    robots = "".join(
+        f"  - name: R{r}\n    vertices:\n"
+        + "".join(
+            f"      - name: R{r}v{k}\n        movement: {{min: 1.0, max: 3.0}}\n"
+            "        energy_profile: {-1: 500.0, 0: 100.0, 1: 50.0}\n"
+            "        wait_power: {before: 400.0, after: 400.0}\n"
+            for k in range(10)
+        )
+        for r in range(3)
+    )
+    path = tmp_path / "thirty.yaml"
+    path.write_text(f"name: thirty\nrobots:\n{robots}")
+    graph = build_graph(load_cell(path))
+    energies = measured_energy(graph)
+    out = optimise_energy(graph, 30.0, ())
+    assert out.schedule is not None
+    pages = plots.profile_pages(energies, graph, out.schedule)
+    assert [len(tagged(fig, "curve")) for fig in pages] == [24, 6]
+    assert [fig.get_suptitle() for fig in pages] == [
+        "thirty: movement energy profiles, page 1 of 2",
+        "thirty: movement energy profiles, page 2 of 2",
+    ]
+    assert all(fig.get_figheight() <= 15.0 and fig.get_figwidth() <= 12.0 for fig in pages)
+    written = plots.write_schedule_plots(tmp_path / "t.png", graph, out.schedule, energies)
+    assert [p.name for p in written] == [
+        "t.png",
+        "t.profiles-1.png",
+        "t.profiles-2.png",
+        "t.power.png",
+    ]
+    small = plots.write_schedule_plots(tmp_path / "f.png", *_fig21_plot_inputs())
+    assert [p.name for p in small] == ["f.png", "f.profiles.png", "f.power.png"]
+
+
+def _fig21_plot_inputs() -> tuple[CellGraph, Schedule, dict[int, VertexEnergy]]:
+    graph = build_graph(load_cell(example("figure-2-1")))
+    out = optimise_energy(graph, 14.0, graph.collision_zones)
+    assert out.schedule is not None
+    return graph, out.schedule, measured_energy(graph)
 
 
 def test_profiles_samples(
@@ -500,6 +600,39 @@ def test_pareto() -> None:
     assert ax.get_xlabel() == "cycle time (s)" and ax.get_ylabel() == "energy (J)"
     with pytest.raises(ValueError, match="finite"):
         plots.pareto([(1.0, float("nan"))])
+
+
+def test_pareto_names_the_cell_and_the_energy() -> None:
+    """Issue 27: the title names the cell and which energy is plotted, so does the y axis."""
+    fig = plots.pareto([(12.0, 58000.0)], cell="figure-2-1", energy="simulated energy")
+    (ax,) = fig.axes
+    assert ax.get_title() == "figure-2-1: simulated energy per cycle against cycle time"
+    assert ax.get_ylabel() == "simulated energy (J)"
+
+
+def test_runs_one_panel_per_cell_markers_not_joined_coinciding_labels_merged() -> None:
+    """An experiment's runs: a panel per cell titled with its name, one unjoined marker per
+    run, and runs at the same point (turntable-handover's T and full speed, 1 J apart at
+    the same cycle time) under one label."""
+    cells = {
+        "figure-2-1": [("full_speed", 10.0, 62100.0), ("T", 12.0, 65240.0), ("E1", 12.0, 58300.0)],
+        "turntable-handover": [
+            ("full_speed", 23.3, 60390.0),
+            ("T", 23.3, 60391.0),
+            ("E1", 23.3, 58610.0),
+            ("E1_relaxed", 26.8, 57650.0),
+        ],
+    }
+    fig = plots.runs(cells, energy="simulated energy")
+    assert [ax.get_title() for ax in fig.axes] == list(cells)
+    markers = tagged(fig, "run")
+    assert len(markers) == 7
+    assert all(line.get_linestyle() == "None" or len(line.get_xdata()) == 1 for _, line in markers)
+    labels = {t.get_text() for ax in fig.axes for t in ax.texts}
+    assert labels == {"full_speed", "T", "E1", "full_speed, T", "E1_relaxed"}
+    assert fig.get_suptitle() == "simulated energy of every run against its cycle time"
+    with pytest.raises(ValueError, match="no runs"):
+        plots.runs({"empty": []})
 
 
 # --------------------------------------------------------------------------------------------

@@ -25,15 +25,16 @@ their label is ``_robocell|KIND|...`` (hidden from legends by the leading unders
 
 from robocell_cli.output.plots.files import save, schedule_plot_paths, write_schedule_plots
 from robocell_cli.output.plots.gantt import PHASE_COLOURS, PHASE_HATCHES, gantt
-from robocell_cli.output.plots.pareto import pareto
+from robocell_cli.output.plots.pareto import pareto, runs
 from robocell_cli.output.plots.power import power
-from robocell_cli.output.plots.profiles import profiles
+from robocell_cli.output.plots.profiles import PANELS_PER_PAGE, profile_pages, profiles
 from robocell_cli.output.plots.style import STYLE, artist_tag
 from robocell_cli.schedule.energy import PowerCurve, power_curve
 from robocell_cli.schedule.timeline import BAR_KINDS
 
 __all__ = [
     "BAR_KINDS",
+    "PANELS_PER_PAGE",
     "PHASE_COLOURS",
     "PHASE_HATCHES",
     "STYLE",
@@ -43,7 +44,9 @@ __all__ = [
     "pareto",
     "power",
     "power_curve",
+    "profile_pages",
     "profiles",
+    "runs",
     "save",
     "schedule_plot_paths",
     "write_schedule_plots",

@@ -14,7 +14,7 @@ from robocell_cli.energy.sources import VertexEnergy
 from robocell_cli.io import write_atomic
 from robocell_cli.output.plots.gantt import gantt
 from robocell_cli.output.plots.power import power
-from robocell_cli.output.plots.profiles import profiles
+from robocell_cli.output.plots.profiles import profile_pages
 from robocell_cli.output.plots.style import style
 from robocell_cli.schedule import Schedule
 from robocell_cli.simulators.base import Collision
@@ -77,7 +77,11 @@ def write_schedule_plots(
     collisions: Sequence[Collision] = (),
     resolutions: Sequence[Resolution] = (),
 ) -> list[Path]:
-    """Gantt chart, and where energies are known, profiles and power curve; paths written."""
+    """Gantt chart, and where energies are known, profiles and power curve; paths written.
+
+    The profiles come in pages of :data:`~robocell_cli.output.plots.profiles.PANELS_PER_PAGE`
+    panels: one page is ``NAME.profiles.EXT``, more are ``NAME.profiles-1.EXT``, ...
+    """
     suffix = Path(path).suffix.lower()
     if suffix not in (".png", ".svg"):
         raise ValueError(f"plot file must end in .png or .svg, got {str(path)!r}")
@@ -85,7 +89,13 @@ def write_schedule_plots(
     save(gantt(graph, schedule, collisions, resolutions), paths["gantt"])
     written = [paths["gantt"]]
     if energies:
-        save(profiles(energies, graph, schedule), paths["profiles"])
+        pages = profile_pages(energies, graph, schedule)
+        for n, fig in enumerate(pages):
+            target = paths["profiles"]
+            if len(pages) > 1:  # NAME.profiles-1.EXT, NAME.profiles-2.EXT, ...
+                target = target.with_name(f"{target.stem}-{n + 1}{target.suffix}")
+            save(fig, target)
+            written.append(target)
         save(power(graph, schedule, energies), paths["power"])
-        written += [paths["profiles"], paths["power"]]
+        written.append(paths["power"])
     return written

@@ -71,10 +71,30 @@ _BAR_HEIGHT = 0.6
 _LABEL_FONT_SIZE = 7.0
 
 
+_LANE_HEIGHT = 0.32
+"""Height of one lane of collision tags above the rows, in rows."""
+
+_COLLISIONS_LISTED = 12
+"""Collisions the legend describes (the rest are counted)."""
+
+
+def _char_px(dpi: float) -> float:
+    """Width of one character at the label font size, px (an upper estimate)."""
+    return 0.62 * _LABEL_FONT_SIZE * dpi / 72.0
+
+
 def _fits(text: str, width_s: float, px_per_s: float, dpi: float) -> bool:
     """Whether ``text`` at the label font size fits a bar ``width_s`` seconds wide."""
-    char_px = 0.62 * _LABEL_FONT_SIZE * dpi / 72.0
-    return width_s * px_per_s >= len(text) * char_px + 4.0
+    return width_s * px_per_s >= len(text) * _char_px(dpi) + 4.0
+
+
+def _without_robot(vertex: str, robot: str) -> str:
+    """A vertex's name without its robot's name in front (``Robot 1-s20`` in row
+    ``Robot 1`` is ``s20``): the row already says which robot it is."""
+    if vertex.startswith(robot) and len(vertex) > len(robot):
+        rest = vertex[len(robot) :].lstrip(" -_:/.")
+        return rest or vertex
+    return vertex
 
 
 def gantt(
@@ -87,7 +107,8 @@ def gantt(
 
     One row per robot or entity (cell order, top to bottom).  Every non-empty phase is a
     bar: prior wait (N), movement (M, with the vertex's name, and its chosen position as
-    ``NAME@POSITION`` for robots with alternatives, where it fits), post-wait and
+    ``NAME@POSITION`` for robots with alternatives, where it fits; without the robot's
+    name in front where only that fits), post-wait and
     complementary wait (W; cross-hatched where spent in a power-saving idle mode), and the
     dummy's initial wait (hatched).  Phases are folded into
     ``[0, omega)``: in free-phase cells a bar running past the cycle's end is split and
@@ -103,8 +124,9 @@ def gantt(
         The schedule to draw; its robots in the graph's order.
     collisions : sequence of Collision, optional
         Collisions left, e.g. :attr:`robocell_cli.solve.result.Result.collisions`: red
-        translucent spans over both robots' rows during ``[start, end]`` (s), labelled
-        with the interval.
+        translucent spans over both robots' rows during ``[start, end]`` (s), each tagged
+        ``C1``, ``C2``, ... in lanes above the rows (no two tags overlap) and described
+        in the legend (phases and interval; the first 12, the rest counted).
     resolutions : sequence of Resolution, optional
         Resolved collisions (e.g. ``schedule.resolution_objects(graph)`` or
         :attr:`robocell_cli.solve.result.Result.resolutions`): dashed outlines around both
@@ -155,10 +177,12 @@ def gantt(
                     x0, x1 = max(pieces, key=lambda p: p[1] - p[0])
                     # robots with alternatives: the chosen position after the name
                     position = schedule.vertex(name).position
-                    text = name if position is None else f"{name}@{position}"
-                    if not _fits(text, x1 - x0, px_per_s, fig.dpi):
-                        text = name
-                    if _fits(text, x1 - x0, px_per_s, fig.dpi):
+                    short = _without_robot(name, graph.robots[r].name)
+                    candidates = [name, short]
+                    if position is not None:
+                        candidates = [f"{name}@{position}", f"{short}@{position}", *candidates]
+                    text = next((c for c in candidates if _fits(c, x1 - x0, px_per_s, fig.dpi)), "")
+                    if text:
                         ax.text(
                             (x0 + x1) / 2.0,
                             r,
@@ -213,6 +237,9 @@ def gantt(
                         )
                     )
 
+        # each collision's span carries a short tag (C1, C2, ...) in a band above the rows,
+        # in lanes so that no two tags overlap; the legend below says what each one is
+        lane_ends: list[float] = []
         for k, collision in enumerate(collisions):
             involved = (
                 graph.vertices[graph.index(collision.first)].robot,
@@ -237,12 +264,19 @@ def gantt(
                         zorder=6,
                     )
                 )
+            x = pieces[0][0]
+            text = f"C{k + 1}"
+            width_s = (len(text) * _char_px(fig.dpi) + 6.0) / px_per_s
+            lane = next((n for n, end in enumerate(lane_ends) if end <= x), len(lane_ends))
+            if lane == len(lane_ends):
+                lane_ends.append(0.0)
+            lane_ends[lane] = x + width_s
             ax.text(
-                pieces[0][0],
-                lo,
-                f"{collision.start:.3g}-{collision.end:.3g} s",
+                x,
+                -0.5 - (lane + 0.5) * _LANE_HEIGHT,
+                text,
                 ha="left",
-                va="bottom",
+                va="center",
                 fontsize=_LABEL_FONT_SIZE,
                 color=COLLISION,
                 label=tag("collision-label", k),
@@ -250,7 +284,7 @@ def gantt(
             )
 
         ax.set_xlim(0.0, omega)
-        ax.set_ylim(rows - 0.5, -0.5)
+        ax.set_ylim(rows - 0.5, -0.5 - len(lane_ends) * _LANE_HEIGHT)
         ax.set_yticks(
             range(rows),
             [r.name + (" (entity)" if r.kind == "entity" else "") for r in graph.robots],
@@ -283,5 +317,16 @@ def gantt(
             )
         if collisions:
             handles.append(Patch(facecolor=COLLISION, alpha=0.3, label="collision"))
+            shown = collisions[:_COLLISIONS_LISTED]
+            handles += [
+                Patch(
+                    visible=False,
+                    label=f"C{k + 1}: {c.pair_label()}, {c.start:.4g}-{c.end:.4g} s",
+                )
+                for k, c in enumerate(shown)
+            ]
+            if len(collisions) > len(shown):
+                more = len(collisions) - len(shown)
+                handles.append(Patch(visible=False, label=f"and {more} more"))
         fig.legend(handles=handles, loc="outside lower center", ncols=4, frameon=False)
     return fig

@@ -28,11 +28,48 @@ def _cell_samples(graph: CellGraph) -> dict[str, list[tuple[float, float]]]:
     return out
 
 
+PANELS_PER_PAGE = 24
+"""Panels on one page of :func:`profile_pages` (six rows of four: 1200 x 1500 px)."""
+
+
+def profile_pages(
+    energies: Mapping[int, VertexEnergy],
+    graph: CellGraph,
+    schedule: Schedule | None = None,
+    samples: Mapping[str, list[tuple[float, float]]] | None = None,
+    per_page: int = PANELS_PER_PAGE,
+) -> list[Figure]:
+    """:func:`profiles` in pages of at most ``per_page`` panels (in the graph's order), each
+    titled ``page k of n``: a cell of 8 robots and 60 vertices is three pages of a readable
+    size instead of one 5,100-px-tall figure.
+
+    Raises
+    ------
+    ValueError
+        If ``energies`` is empty or ``per_page`` is not positive.
+    """
+    if per_page < 1:
+        raise ValueError(f"per_page must be positive, got {per_page}")
+    order = sorted(energies)
+    chunks = [order[k : k + per_page] for k in range(0, len(order), per_page)] or [[]]
+    return [
+        profiles(
+            {i: energies[i] for i in chunk},
+            graph,
+            schedule,
+            samples,
+            page=(n + 1, len(chunks)) if len(chunks) > 1 else None,
+        )
+        for n, chunk in enumerate(chunks)
+    ]
+
+
 def profiles(
     energies: Mapping[int, VertexEnergy],
     graph: CellGraph,
     schedule: Schedule | None = None,
     samples: Mapping[str, list[tuple[float, float]]] | None = None,
+    page: tuple[int, int] | None = None,
 ) -> Figure:
     """A grid of small panels, one per vertex: its energy profile and what it rests on.
 
@@ -54,6 +91,8 @@ def profiles(
     samples : mapping of str to list of (float, float), optional
         Per vertex name, measured ``(duration s, energy J)`` points.  ``None`` (default)
         takes the cell's samples that have energy; ``{}`` shows none.
+    page : (int, int), optional
+        ``(k, n)``: this is page k of n (said in the title; see :func:`profile_pages`).
 
     Returns
     -------
@@ -82,7 +121,8 @@ def profiles(
             _profile_panel(ax, ve, points.get(ve.name, []), schedule)
         for n in range(len(order), nrows * ncols):
             axes[n // ncols][n % ncols].remove()
-        fig.suptitle(f"{graph.cell.name}: movement energy profiles")
+        of = f", page {page[0]} of {page[1]}" if page is not None else ""
+        fig.suptitle(f"{graph.cell.name}: movement energy profiles{of}")
         handles = [
             Line2D([], [], color=BLUE, linewidth=1.5, label="profile E(dm)"),
             Line2D([], [], color=GREY, linewidth=0.6, label="tangent cuts"),
