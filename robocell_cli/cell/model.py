@@ -13,7 +13,6 @@ base positions in metres.  The thesis's symbols are given in each field's descri
 from __future__ import annotations
 
 import itertools
-import math
 from collections.abc import Iterator
 from typing import Annotated, Any, Literal
 
@@ -50,10 +49,41 @@ NAME_PATTERN = r"^[A-Za-z0-9_][A-Za-z0-9_.\- ]*$"
 """Names of robots and vertices: letters, digits, ``_ . -`` and spaces (no ``:``, which
 separates a vertex from a phase in the ``VERTEX:PHASE`` shorthand)."""
 
+# The ranges below are what a robotic cell can physically mean AND what the MILP solvers
+# take: SCIP and HiGHS refuse coefficients beyond 1e20 and lose precision well before, so
+# every product of a time, a power and an energy coefficient is kept at most about 1e14.
+MAX_SECONDS = 1e6
+"""Longest time the format accepts (durations, waits, offsets, the safety gap, the cycle
+time), s: 11.6 days, far beyond any cell's cycle (seconds to hours); it keeps a power
+times a time within MAX_WATTS * MAX_SECONDS = 1e12 J."""
+
+MIN_DURATION_S = 1e-3
+"""Shortest positive duration (movements, samples, the cycle time), s: a robot controller
+interpolates every 1-12 ms, so no movement is shorter; it keeps a profile's 1/t terms and
+tangent slopes within MAX_JOULES / MIN_DURATION_S (1e12 W per term)."""
+
+MAX_WATTS = 1e6
+"""Largest power, W: 1 MW, a hundred times what the largest industrial robot draws."""
+
+MAX_JOULES = 1e9
+"""Largest movement energy, J (a sample's, or a term |q_k| t^k of an energy profile over the
+vertex's durations): 278 kWh, a million times a heavy robot's movement; with
+MIN_DURATION_S the tangent cuts' slopes stay below 13 terms x 6 x 1e12 W, about 1e14."""
+
+MAX_PROFILE_COEFFICIENT = 1e15
+"""Largest |q_k| of an energy profile, J s^-k: enough for any degree over the allowed
+durations, and small enough that every term |q_k| t^k stays a finite float for t in
+[MIN_DURATION_S, MAX_SECONDS] (at most 1e15 x 1e36), so the term check cannot overflow."""
+
 Name = Annotated[str, Field(min_length=1, max_length=200, pattern=NAME_PATTERN)]
-Seconds = Annotated[float, Field(ge=0, allow_inf_nan=False)]
-PositiveSeconds = Annotated[float, Field(gt=0, allow_inf_nan=False)]
-Watts = Annotated[float, Field(ge=0, allow_inf_nan=False)]
+Seconds = Annotated[float, Field(ge=0, le=MAX_SECONDS, allow_inf_nan=False)]
+PositiveSeconds = Annotated[float, Field(ge=MIN_DURATION_S, le=MAX_SECONDS, allow_inf_nan=False)]
+Watts = Annotated[float, Field(ge=0, le=MAX_WATTS, allow_inf_nan=False)]
+Joules = Annotated[float, Field(ge=0, le=MAX_JOULES, allow_inf_nan=False)]
+ProfileCoefficient = Annotated[
+    float,
+    Field(ge=-MAX_PROFILE_COEFFICIENT, le=MAX_PROFILE_COEFFICIENT, allow_inf_nan=False),
+]
 SpeedPercent = Annotated[float, Field(gt=0, le=100, allow_inf_nan=False)]
 
 
@@ -143,7 +173,7 @@ class Sample(StrictModel):
 
     speed: SpeedPercent = Field(description="Joint-speed limit, % of max joint speed.")
     duration: PositiveSeconds = Field(description="Measured movement duration, s.")
-    energy: Annotated[float, Field(ge=0, allow_inf_nan=False)] | None = Field(
+    energy: Joules | None = Field(
         default=None, description="Measured movement energy, J (absent: not measurable)."
     )
 
@@ -177,13 +207,12 @@ def _check_samples(samples: list[Sample] | None) -> list[Sample] | None:
 
 
 def _check_profile(profile: dict[int, float] | None) -> dict[int, float] | None:
-    """Energy-profile rules shared by vertices and paths."""
+    """Energy-profile rules shared by vertices and paths (each coefficient's range is its
+    type's, :data:`ProfileCoefficient`)."""
     if profile is not None:
         if not profile:
             raise ValueError("give at least one degree -> coefficient")
-        for degree, coeff in profile.items():
-            if not math.isfinite(coeff):
-                raise ValueError(f"coefficient of degree {degree} must be finite")
+        for degree in profile:
             if abs(degree) > 6:
                 raise ValueError(f"degree {degree} outside the allowed -6..6")
     return profile
@@ -241,7 +270,7 @@ class Path(StrictModel):
     )
     movement: DurationBounds | None = Field(default=None, description="Duration bounds, s.")
     samples: list[Sample] | None = Field(default=None, min_length=1)
-    energy_profile: dict[Annotated[int, Strict(False)], float] | None = Field(
+    energy_profile: dict[Annotated[int, Strict(False)], ProfileCoefficient] | None = Field(
         default=None, description="E(d) as a Laurent polynomial, degree -> coefficient."
     )
     via: list[Operation] | None = Field(
@@ -294,7 +323,7 @@ class Vertex(StrictModel):
         description="Measured (speed %, duration s, energy J) samples.",
     )
     # degree keys may be written as strings too ("-1"), as JSON requires
-    energy_profile: dict[Annotated[int, Strict(False)], float] | None = Field(
+    energy_profile: dict[Annotated[int, Strict(False)], ProfileCoefficient] | None = Field(
         default=None,
         description="Energy profile E(d) as a Laurent polynomial, degree -> coefficient "
         "(J s^-degree); if absent it is fitted to the samples.",
@@ -998,6 +1027,9 @@ class Cell(StrictModel):
                             f"{robot.name!r} has {sorted(modes) or 'none'}",
                         )
                     )
+        problems.extend(_profile_term_problems(vertex, loc))
+        for t, path in enumerate(vertex.paths or []):
+            problems.extend(_profile_term_problems(path, (*loc, "paths", t)))
         if vertex.max_stay is not None and vertex.max_stay < vertex.post_wait:
             problems.append(
                 (
@@ -1079,6 +1111,37 @@ class Cell(StrictModel):
         begin = min(range(len(names)), key=lambda k: order[names[k]])
         names = names[begin:] + names[:begin]
         return [*names, names[0]]
+
+
+def _profile_term_problems(
+    movement: Vertex | Path, loc: tuple[str | int, ...]
+) -> list[tuple[tuple[str | int, ...], str]]:
+    """Each term ``q_k t^k`` of an energy profile at most :data:`MAX_JOULES` in magnitude
+    over the movement's durations (its bounds, else the span of its samples; unknown until
+    a simulator measures it, then only the coefficients' own range applies)."""
+    if movement.energy_profile is None:
+        return []
+    if movement.movement is not None:
+        lo, hi = movement.movement.min, movement.movement.max
+    elif movement.samples is not None:
+        durations = [s.duration for s in movement.samples]
+        lo, hi = min(durations), max(durations)
+    else:
+        return []
+    problems: list[tuple[tuple[str | int, ...], str]] = []
+    for degree, coefficient in movement.energy_profile.items():
+        # |t^k| is largest at one end of [lo, hi] for every k
+        largest = abs(coefficient) * max(lo**degree, hi**degree)
+        if largest > MAX_JOULES:
+            problems.append(
+                (
+                    (*loc, "energy_profile", degree),
+                    f"the term {coefficient:g} t^{degree} reaches {largest:.3g} J on the "
+                    f"durations [{lo:g}, {hi:g}] s; a movement energy is at most "
+                    f"{MAX_JOULES:g} J",
+                )
+            )
+    return problems
 
 
 def _joint_count(vertex: Vertex) -> int | None:
