@@ -35,7 +35,7 @@ from robocell_cli.solve.optimise import (
     fastest_at_cycle,
     optimise_time,
 )
-from robocell_cli.solve.options import OptimiseOptions, choose_energy_source
+from robocell_cli.solve.options import OptimiseOptions, check_cycle, choose_energy_source
 from robocell_cli.solve.result import Result, StopReason
 from robocell_cli.solve.simulator import SimulationResult, Simulator
 
@@ -349,8 +349,8 @@ def simulate(
         raise OptionsError(
             "give one of {speed}, {cycle} and {schedule}", "speed", "cycle", "schedule"
         )
-    if cycle is not None and not (cycle > 0 and cycle < float("inf")):
-        raise OptionsError(f"{{cycle}} must be a positive number of seconds, got {cycle}", "cycle")
+    if cycle is not None:
+        check_cycle(cycle)
     sim = (
         make_simulator(cell, simulator, simulator_options)
         if isinstance(simulator, str)

@@ -80,8 +80,9 @@ def experiment(
     ] = False,
 ) -> None:
     """Run the thesis's protocol (baseline, T, T+E1, T+E2, relaxed) and print Tables 5.1-5.4."""
-    if not relax >= 0:
-        raise UsageError(f"--relax must be a non-negative percentage, got {relax}")
+    from robocell_cli.solve.options import check_relax
+
+    check_relax(relax)
     if energy not in ("measured", "measured+estimator"):
         raise UsageError(f"--energy must be measured or measured+estimator, got {energy!r}")
     if baseline not in ("fastest-earliest", "solver-first"):

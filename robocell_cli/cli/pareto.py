@@ -45,6 +45,9 @@ def pareto(
         raise UsageError(f"--steps must be at least 2, got {steps}")
     if not relax > 0:
         raise UsageError(f"--relax must be positive, got {relax}")
+    from robocell_cli.solve.options import check_relax
+
+    check_relax(relax)
     from robocell_cli import api
     from robocell_cli.cell.load import load_cell
     from robocell_cli.io import write_atomic

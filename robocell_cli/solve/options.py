@@ -7,7 +7,6 @@ place that decides where the energy profiles come from.  Units: s, %.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Literal
@@ -30,6 +29,60 @@ ENERGY_CHOICES = ("auto", "measured", "estimator")
 
 
 _shown = OptionsError.literal
+
+MAX_TIME_LIMIT_S = 1e6
+"""Longest time limit, s: 11.6 days, longer than any study runs, and far below where the
+solvers' and timers' conversions overflow (OR-Tools and threading take whole seconds as C
+integers, 2.1e9 s; ``inf`` does not convert at all)."""
+
+MAX_CYCLE_S = 1e9
+"""Longest cycle time an option may ask for, s: a thousand times the longest time a cell
+may state (:data:`~robocell_cli.cell.model.MAX_SECONDS`, so a cycle of many long
+movements fits), and small enough that link heights (up to 1000) times it stay at 1e12 in
+the MILP."""
+
+MAX_RELAX_PERCENT = 1e4
+"""Largest lengthening of the time optimum, %: a cycle 101 times the fastest one, in which
+every robot waits 99 % of the time; beyond it the energy no longer changes meaningfully."""
+
+
+def _check_at_most(value: float | None, largest: float, unit: str, name: str) -> None:
+    """Refuse ``value`` (a number already known positive, or ``None``) above ``largest``;
+    ``inf`` is above every bound."""
+    if value is not None and not value <= largest:
+        raise OptionsError(
+            f"{{{name}}} must be at most {largest:g} {unit}, got {_shown(value)}", name
+        )
+
+
+def check_cycle(cycle: float, name: str = "cycle") -> None:
+    """Refuse a cycle time that is not in (0, :data:`MAX_CYCLE_S`] s (NaN included).
+
+    Raises
+    ------
+    OptionsError
+        Naming option ``name``.
+    """
+    if not cycle > 0:
+        raise OptionsError(
+            f"{{{name}}} must be a positive number of seconds, got {_shown(cycle)}", name
+        )
+    _check_at_most(cycle, MAX_CYCLE_S, "s", name)
+
+
+def check_relax(relax: float, name: str = "relax") -> None:
+    """Refuse a lengthening of the time optimum not in [0, :data:`MAX_RELAX_PERCENT`] %.
+
+    Raises
+    ------
+    OptionsError
+        Naming option ``name``.
+    """
+    if not relax >= 0:
+        raise OptionsError(
+            f"{{{name}}} must be a non-negative percentage, got {_shown(relax)}", name
+        )
+    _check_at_most(relax, MAX_RELAX_PERCENT, "%", name)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -96,6 +149,7 @@ class OptimiseOptions:
             raise OptionsError(
                 f"{{time_limit}} must be positive, got {_shown(self.time_limit)}", "time_limit"
             )
+        _check_at_most(self.time_limit, MAX_TIME_LIMIT_S, "s", "time_limit")
         if not 0 <= self.gap < 1:
             raise OptionsError(f"{{gap}} must be in [0, 1), got {_shown(self.gap)}", "gap")
         if self.threads < 1:
@@ -109,16 +163,10 @@ class OptimiseOptions:
             )
         if self.cycle is not None and self.relax is not None:
             raise OptionsError("give {cycle} or {relax}, not both", "cycle", "relax")
-        if self.cycle is not None and not (self.cycle > 0 and math.isfinite(self.cycle)):
-            raise OptionsError(
-                f"{{cycle}} must be a positive number of seconds, got {_shown(self.cycle)}",
-                "cycle",
-            )
-        if self.relax is not None and not (self.relax >= 0 and math.isfinite(self.relax)):
-            raise OptionsError(
-                f"{{relax}} must be a non-negative percentage, got {_shown(self.relax)}",
-                "relax",
-            )
+        if self.cycle is not None:
+            check_cycle(self.cycle)
+        if self.relax is not None:
+            check_relax(self.relax)
         if self.objective == "time" and (self.cycle is not None or self.relax is not None):
             raise OptionsError(
                 "{cycle} and {relax} apply to {objective} energy only",
