@@ -29,7 +29,7 @@ import os
 import stat
 import sys
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -227,6 +227,37 @@ def check_output_path(path: str | Path, what: str = "output") -> None:
         raise OutputPathError(
             f"{what} {str(path)!r}: cannot create files in directory {str(parent)!r}"
         )
+
+
+def same_file(a: str | Path, b: str | Path) -> bool:
+    """Whether paths ``a`` and ``b`` name one file: the same inode where both exist (hard
+    links, symbolic links, ``./x`` and ``x``), else the same resolved path; ``-`` (standard
+    output) is no file."""
+    if is_stdout(a) or is_stdout(b):
+        return False
+    try:
+        return os.path.samefile(a, b)
+    except OSError:  # one of them does not exist (yet)
+        return os.path.realpath(a) == os.path.realpath(b)
+
+
+def check_not_an_input(
+    path: str | Path, inputs: Iterable[str | Path], what: str = "output"
+) -> None:
+    """Refuse an output that is one of the command's input files: writing it would
+    replace the input (``batch x.yaml --csv x.yaml``).
+
+    Raises
+    ------
+    OutputPathError
+        Naming the output (``what``) and the input.
+    """
+    for source in inputs:
+        if same_file(path, source):
+            raise OutputPathError(
+                f"{what} {str(path)!r} is the input file {str(source)!r}; writing it would "
+                "replace the input: give another file name"
+            )
 
 
 def write_atomic(path: str | Path, data: str | bytes, make_parents: bool = False) -> None:

@@ -95,7 +95,9 @@ _ALLOWED_HINTS = {
 }
 
 
-def _pydantic_message(err: Any) -> str:
+def pydantic_message(err: Any) -> str:
+    """One line for one pydantic error (an entry of ``ValidationError.errors()``): what is
+    wrong, what is allowed, and the value given."""
     kind = err["type"]
     msg = str(err["msg"])
     if kind == "extra_forbidden":
@@ -306,7 +308,7 @@ def _validated(data: Any, file: str, tree: yaml.Node | None) -> Cell:
                 file,
                 tree,
                 tuple(err["loc"]),
-                _pydantic_message(err),
+                pydantic_message(err),
                 at_key=err["type"] == "extra_forbidden",
             )
             for err in exc.errors()

@@ -203,7 +203,7 @@ def batch(
         time_limit,
     )
     baseline = read_rows(expect) if expect is not None else None
-    check_outputs(("--csv", csv_out), ("--jsonl", jsonl_out))
+    check_outputs(("--csv", csv_out), ("--jsonl", jsonl_out), inputs=[*cells, expect])
 
     # two batches writing the same file: the second refuses at once (docs/reliability.md)
     with contextlib.ExitStack() as locks:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+from collections.abc import Iterable
 from typing import Annotated, Any
 
 import typer
@@ -84,16 +85,25 @@ def parse_key_values(items: list[str] | None, option: str) -> dict[str, str]:
     return out
 
 
-def check_outputs(*options: tuple[str, object | None]) -> None:
-    """Refuse, before any work, output paths that cannot be written (exit 2).
+def check_outputs(
+    *options: tuple[str, object | None], inputs: Iterable[object | None] = ()
+) -> None:
+    """Refuse, before any work, output paths that cannot be written (exit 2): paths that
+    are not writable, an output that is one of the command's ``inputs`` (it would replace
+    it), and two options naming one file.
 
     ``options`` are ``(option name, path or None)`` pairs, e.g. ``("--out", out)``.
     """
-    from robocell_cli.io import check_output_path
+    from robocell_cli.io import check_not_an_input, check_output_path, same_file
 
-    for option, path in options:
-        if path is not None:
-            check_output_path(str(path), option)
+    sources = [str(path) for path in inputs if path is not None]
+    given = [(option, str(path)) for option, path in options if path is not None]
+    for k, (option, path) in enumerate(given):
+        check_output_path(path, option)
+        check_not_an_input(path, sources, option)
+        for other, earlier in given[:k]:
+            if same_file(path, earlier):
+                raise UsageError(f"{other} and {option} name the same file {path!r}")
 
 
 def require_robot_models(cell: Any, path: object, what: str) -> None:

@@ -180,7 +180,7 @@ def optimise(
         simulator_options=parse_key_values(simulator_option, "--simulator-option"),
     )
     plot_option_check(plot)
-    check_outputs(("--out", out), ("--plot", plot))
+    check_outputs(("--out", out), ("--plot", plot), inputs=[cell])
     model = load_cell(cell)
     if energy == "estimator":
         require_robot_models(model, cell, "--energy estimator")
@@ -282,7 +282,7 @@ def run_anytime_command(
         cycle=cycle, relax=relax, solver=solver, time_limit=time_limit, gap=gap, threads=threads
     )
     plot_option_check(plot)
-    check_outputs(("--out", out), ("--plot", plot))
+    check_outputs(("--out", out), ("--plot", plot), inputs=[cell_path])
     model = load_cell(cell_path)
     sim = api.make_simulator(model, simulator, parse_key_values(sim_options, "--simulator-option"))
     show = not quiet and is_interactive()

@@ -54,7 +54,7 @@ def pareto(
     from robocell_cli.studies.experiment import pareto as sweep
 
     plot_option_check(plot)
-    check_outputs(("--out", out), ("--plot", plot))
+    check_outputs(("--out", out), ("--plot", plot), inputs=[cell])
     model = load_cell(cell)
     sim = api.make_simulator(
         model, simulator, parse_key_values(simulator_option, "--simulator-option")

@@ -62,7 +62,7 @@ def simulate(
     if sum(x is not None for x in (speed, schedule, cycle)) > 1:
         raise UsageError("give one of --speed, --cycle and --schedule")
     plot_option_check(plot)
-    check_outputs(("--out", out), ("--plot", plot))
+    check_outputs(("--out", out), ("--plot", plot), inputs=[cell, schedule])
     model = load_cell(cell)
     plan = load_schedule(schedule) if schedule is not None else None
     if plan is not None:

@@ -32,10 +32,20 @@ from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from robocell_cli import api
-from robocell_cli.cell.load import InputError, Problem, cell_from_text, load_cell, read_text
+from robocell_cli.cell.load import (
+    InputError,
+    Problem,
+    cell_from_text,
+    dotted_path,
+    load_cell,
+    pydantic_message,
+    read_text,
+)
 from robocell_cli.errors import BatchError as BatchError
 from robocell_cli.errors import OptionsError, RobocellError
 from robocell_cli.io import DEFAULT_MAX_BYTES, current_input_limit, set_input_limit
@@ -660,8 +670,10 @@ def compare(rows: Sequence[Row], baseline_rows: Sequence[Row], tolerance_pct: fl
             problems.append(f"{name}: {what} ({column}) is {shown}, the baseline {was}")
             continue
         diff = new_v - old_v
+        if diff == 0:
+            continue
         pct = math.inf if old_v == 0 else 100.0 * diff / abs(old_v)
-        if abs(pct) > tolerance_pct and diff != 0:
+        if not abs(pct) <= tolerance_pct:  # a NaN on either side never matches
             problems.append(
                 f"{name}: {what} ({column}) {new_v:.10g} {unit} differs from the baseline "
                 f"{old_v:.10g} {unit} by {pct:+.4g} % (tolerance {tolerance_pct:g} %)"
@@ -689,13 +701,40 @@ def to_csv(rows: Iterable[Row]) -> str:
     return buffer.getvalue()
 
 
+_Figure = Annotated[float, Field(allow_inf_nan=False)]
+
+
+class _RowModel(BaseModel):
+    """A result row as :func:`to_jsonl` writes it (:data:`ROW_FIELDS`): the types a
+    baseline must have for :func:`compare` to judge it.  Strict (``"abc"`` is no energy),
+    finite (NaN would match anything), and no unknown columns."""
+
+    model_config = ConfigDict(extra="forbid", strict=True)
+
+    cell: str
+    job: str
+    status: str
+    objective: Objective | None = None
+    stopped: str | None = None
+    cycle_time: _Figure | None = None
+    cycle_basis: str | None = None
+    energy_milp: _Figure | None = None
+    energy_evaluated: _Figure | None = None
+    energy_simulated: _Figure | None = None
+    iterations: Annotated[int, Field(ge=0)] | None = None
+    solve_seconds: _Figure | None = None
+    error: str | None = None
+
+
 def read_rows(path: str | Path) -> list[Row]:
-    """Read a JSON-lines file of rows (as :func:`to_jsonl` writes them).
+    """Read a JSON-lines file of rows (as :func:`to_jsonl` writes them), e.g. a baseline.
 
     Raises
     ------
     InputError
-        If the file is unreadable, a line is not JSON, or a row has no ``cell`` or ``job``.
+        If the file is unreadable, a line is not JSON, or a row is not a result row: a
+        column missing (``cell``, ``job``, ``status``), unknown, of the wrong type or not
+        finite; each problem names the file, the line and the column.
     """
     file = str(path)
     rows: list[Row] = []
@@ -708,9 +747,26 @@ def read_rows(path: str | Path) -> list[Row]:
             raise InputError(
                 [Problem(file, n, exc.colno, "", f"malformed JSON: {exc.msg}")]
             ) from None
-        if not isinstance(row, dict) or not {"cell", "job"} <= set(row):
+        except RecursionError:
+            raise InputError([Problem(file, n, None, "", "nested too deeply")]) from None
+        if not isinstance(row, dict):
             raise InputError(
                 [Problem(file, n, None, "", "not a result row: expected an object with cell, job")]
             )
+        try:
+            _RowModel.model_validate(row)
+        except ValidationError as exc:
+            raise InputError(
+                [
+                    Problem(
+                        file,
+                        n,
+                        None,
+                        dotted_path(tuple(err["loc"])),
+                        f"not a result row: {pydantic_message(err)}",
+                    )
+                    for err in exc.errors()
+                ]
+            ) from None
         rows.append(row)
     return rows

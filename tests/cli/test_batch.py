@@ -157,3 +157,58 @@ def test_progress_bar_when_interactive(monkeypatch: pytest.MonkeyPatch, tmp_path
     result = runner.invoke(app, ["batch", FIG, str(tmp_path / "none.yaml"), "--jobs", "2"])
     assert result.exit_code == 1, result.output
     assert "1 of 2 job(s) succeeded" in result.stdout
+
+
+@pytest.mark.parametrize(
+    ("change", "column"),
+    [({"energy_evaluated": float("nan")}, "energy_evaluated"), ({"status": None}, "status")],
+)
+def test_expect_refuses_a_malformed_baseline_naming_file_and_line(
+    baseline: Path, tmp_path: Path, change: dict[str, object], column: str
+) -> None:
+    rows = [json.loads(line) for line in baseline.read_text().splitlines()]
+    rows[2].update(change)
+    if change.get("status", "") is None:
+        del rows[2]["status"]
+    bad = tmp_path / "bad.jsonl"
+    bad.write_text("".join(json.dumps(r) + "\n" for r in rows))
+    result = runner.invoke(app, [*BOTH, "--expect", str(bad)])
+    assert result.exit_code == 2, result.output
+    assert "Traceback" not in result.output and result.stdout == ""
+    (line,) = result.stderr.splitlines()
+    assert line.startswith(f"error: {bad}:3: {column}: not a result row: "), line
+
+
+@pytest.mark.parametrize("option", ["--csv", "--jsonl"])
+def test_an_output_that_is_an_input_is_refused(option: str, tmp_path: Path) -> None:
+    cell = tmp_path / "x.yaml"
+    text = Path(FIG).read_text()
+    cell.write_text(text)
+    for given in (str(cell), str(tmp_path / "." / "x.yaml")):
+        result = runner.invoke(app, ["batch", str(cell), option, given])
+        assert result.exit_code == 2, result.output
+        (line,) = result.stderr.splitlines()
+        assert line == (
+            f"error: {option} {given!r} is the input file {str(cell)!r}; writing it would "
+            "replace the input: give another file name"
+        )
+    assert cell.read_text() == text
+
+
+def test_an_output_that_is_the_baseline_or_a_hard_link_is_refused(
+    baseline: Path, tmp_path: Path
+) -> None:
+    result = runner.invoke(app, [*BOTH, "--expect", str(baseline), "--jsonl", str(baseline)])
+    assert result.exit_code == 2 and "is the input file" in result.stderr
+    cell, linked = tmp_path / "x.yaml", tmp_path / "linked.yaml"
+    cell.write_text(Path(FIG).read_text())
+    linked.hardlink_to(cell)
+    result = runner.invoke(app, ["batch", str(cell), "--csv", str(linked)])
+    assert result.exit_code == 2 and f"is the input file {str(cell)!r}" in result.stderr
+
+
+def test_two_outputs_naming_one_file_are_refused(tmp_path: Path) -> None:
+    out = tmp_path / "rows"
+    result = runner.invoke(app, ["batch", FIG, "--csv", str(out), "--jsonl", str(out)])
+    assert result.exit_code == 2
+    assert result.stderr.strip() == f"error: --csv and --jsonl name the same file {str(out)!r}"

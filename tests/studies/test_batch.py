@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import csv
 import io
+import json
+import math
 import os
 import sys
 from pathlib import Path
@@ -162,7 +164,7 @@ def test_files_round_trip(sequential: list[Row], tmp_path: Path) -> None:
 
 def test_read_rows_rejects_bad_files(tmp_path: Path) -> None:
     bad = tmp_path / "bad.jsonl"
-    bad.write_text('{"cell": "a", "job": "energy"}\n{oops\n')
+    bad.write_text('{"cell": "a", "job": "energy", "status": "optimal"}\n{oops\n')
     with pytest.raises(InputError, match=r"bad.jsonl:2:2: malformed JSON"):
         read_rows(bad)
     bad.write_text('{"cell": "a"}\n')
@@ -170,6 +172,57 @@ def test_read_rows_rejects_bad_files(tmp_path: Path) -> None:
         read_rows(bad)
     with pytest.raises(InputError, match="no such file"):
         read_rows(tmp_path / "none.jsonl")
+
+
+@pytest.mark.parametrize(
+    ("change", "column", "message"),
+    [
+        ({"energy_evaluated": "abc"}, "energy_evaluated", "Input should be a valid number"),
+        ({"energy_evaluated": float("nan")}, "energy_evaluated", "should be a finite number"),
+        ({"cycle_time": float("inf")}, "cycle_time", "should be a finite number"),
+        ({"status": None}, "status", "Input should be a valid string"),
+        ({"iterations": 2.5}, "iterations", "Input should be a valid integer"),
+        ({"energy_evaluted": 1.0}, "energy_evaluted", "unknown key"),
+    ],
+)
+def test_read_rows_refuses_a_malformed_row_at_its_line(
+    change: dict[str, Any], column: str, message: str, tmp_path: Path
+) -> None:
+    good = {"cell": "a.yaml", "job": "energy", "status": "optimal", "energy_evaluated": 1.0}
+    bad = tmp_path / "base.jsonl"
+    # json.dumps writes NaN and Infinity, as a hand-edited baseline may hold them
+    bad.write_text(json.dumps(good) + "\n\n" + json.dumps({**good, **change}) + "\n")
+    with pytest.raises(InputError) as info:
+        read_rows(bad)
+    (problem,) = info.value.problems
+    assert (problem.file, problem.line, problem.path) == (str(bad), 3, column)
+    assert message in problem.message
+
+
+def test_read_rows_refuses_a_row_without_status(tmp_path: Path) -> None:
+    bad = tmp_path / "base.jsonl"
+    bad.write_text('{"cell": "a.yaml", "job": "energy", "energy_evaluated": 1.0}\n')
+    with pytest.raises(InputError) as info:
+        read_rows(bad)
+    (problem,) = info.value.problems
+    assert (problem.line, problem.path, problem.message) == (
+        1,
+        "status",
+        "not a result row: required key is missing",
+    )
+
+
+def test_compare_never_matches_a_nan(sequential: list[Row]) -> None:
+    for nan_side in ("baseline", "run", "both"):
+        changed = [dict(r) for r in sequential]
+        changed[0]["energy_evaluated"] = math.nan
+        run, baseline = {
+            "baseline": (sequential, changed),
+            "run": (changed, sequential),
+            "both": (changed, changed),
+        }[nan_side]
+        (message,) = compare(run, baseline, 1.0)
+        assert "energy (energy_evaluated)" in message and "nan J" in message, nan_side
 
 
 def _scaled(
