@@ -90,7 +90,7 @@ def check(
         raise InputError.at(schedule, f"does not match the cell: {exc}") from None
     report.violations.extend(figures)
     if simulated is not None:
-        checked_figures += 1
+        checked_figures += 1 + (document.get("simulated_cycle_time") is not None)
         report.violations.extend(simulated)
     if as_json:
         echo_json(
@@ -124,9 +124,10 @@ def check(
 def _check_simulated(
     cell: Cell, schedule: Schedule, document: dict[str, Any]
 ) -> list[Violation] | None:
-    """Re-run the replay simulator where it applies and compare ``energy.simulated``.
+    """Re-run the replay simulator where it applies and compare ``energy.simulated`` and
+    ``simulated_cycle_time``.
 
-    ``None`` when the figure is absent or only another simulator could reproduce it.
+    ``None`` when the energy is absent or only another simulator could reproduce it.
     """
     from robocell_cli import simulators
     from robocell_cli.errors import SimulatorError
@@ -138,19 +139,27 @@ def _check_simulated(
     if stated is None or simulators.default_for(cell) != "replay":
         return None
     try:
-        replayed = ReplaySimulator().run(cell, schedule).energy
+        replayed = ReplaySimulator().run(cell, schedule)
     except SimulatorError:
         return None
-    if replayed is None:
+    if replayed.energy is None:
         return None
-    if not isinstance(stated, int | float) or not math.isclose(
-        float(stated), replayed, rel_tol=FIGURE_RTOL, abs_tol=FIGURE_ATOL_J
+    bad = []
+    stated_cycle = document.get("simulated_cycle_time")
+    for where, value, recomputed, unit in (
+        ("energy.simulated", stated, replayed.energy, "J"),
+        ("simulated_cycle_time", stated_cycle, replayed.cycle_time, "s"),
     ):
-        return [
-            Violation(
-                "stated figure",
-                "energy.simulated",
-                f"states {stated!r} J, the replay simulator gives {replayed:.9g} J",
+        if where == "simulated_cycle_time" and value is None:
+            continue
+        if not isinstance(value, int | float) or not math.isclose(
+            float(value), recomputed, rel_tol=FIGURE_RTOL, abs_tol=FIGURE_ATOL_J
+        ):
+            bad.append(
+                Violation(
+                    "stated figure",
+                    where,
+                    f"states {value!r} {unit}, the replay simulator gives {recomputed:.9g} {unit}",
+                )
             )
-        ]
-    return []
+    return bad

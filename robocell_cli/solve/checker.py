@@ -24,7 +24,8 @@ from robocell_cli.cell.graph import (
     compatible_position_pairs,
 )
 from robocell_cli.cell.model import Cell
-from robocell_cli.energy.sources import VertexEnergy, try_measured_energy
+from robocell_cli.energy.sources import VertexEnergy, speed_map, try_measured_energy
+from robocell_cli.energy.speed_map import SPEED_STEP
 from robocell_cli.schedule import Schedule, ScheduledVertex
 from robocell_cli.schedule.energy import evaluate
 from robocell_cli.schedule.timeline import (
@@ -441,6 +442,46 @@ MEASURED_SOURCES = ("profile", "fit")
 """Energy sources the checker recomputes (from the cell's polynomials or samples)."""
 
 
+def _stated_speed_violations(cell: Cell, schedule: Schedule) -> tuple[list[Violation], int]:
+    """Compare each vertex's stated ``speed`` (%) with the speed limit of its duration.
+
+    The MILP states the exact speed of the duration (rounded to 1e-6 %); the loop rounds
+    it up to the next :data:`~robocell_cli.energy.speed_map.SPEED_STEP`, so that the
+    movement is never slower than scheduled.  Accepted: ``[exact, exact + SPEED_STEP]``
+    widened by :data:`FIGURE_RTOL` and 1e-6 %; a vertex without a speed map must state
+    the cell's top speed limit.
+
+    Returns
+    -------
+    (violations, speeds checked)
+    """
+    bad: list[Violation] = []
+    checked = 0
+    for robot in schedule.robots:
+        for sv in robot.vertices:
+            if sv.speed is None:
+                continue
+            checked += 1
+            mapping = speed_map(cell, cell.find_vertex(sv.name).movement_data(sv.path))
+            if mapping is None:
+                low = high = cell.speed_limits.max
+            else:
+                lo, hi = mapping.duration_range
+                low = float(mapping.speed(min(max(sv.movement, lo), hi)))
+                high = min(low + SPEED_STEP, max(mapping.speed_range))
+            margin = FIGURE_RTOL * abs(high) + 1e-6
+            if not low - margin <= sv.speed <= high + margin:
+                bad.append(
+                    Violation(
+                        "stated figure",
+                        f"robots.{robot.name}.vertices.{sv.name}.speed",
+                        f"states {sv.speed:.9g} %, the movement of {sv.movement:.9g} s "
+                        f"takes a speed limit in [{low:.9g}, {high:.9g}] %",
+                    )
+                )
+    return bad, checked
+
+
 def _differs(stated: float, recomputed: float) -> bool:
     return not math.isclose(stated, recomputed, rel_tol=FIGURE_RTOL, abs_tol=FIGURE_ATOL_J)
 
@@ -457,9 +498,11 @@ def check_stated_figures(
     """Compare every energy a schedule document states with its recomputation.
 
     A schedule must not certify itself: ``energy.evaluated``, ``check.energy``, each
-    robot's ``energy`` and each vertex's ``energy`` are recomputed from the cell's
-    profiles at the schedule's durations (:func:`recompute_energy`) and must agree within
-    :data:`FIGURE_RTOL` (relative) or :data:`FIGURE_ATOL_J`; ``energy.milp``, the linearised
+    robot's ``energy`` and each vertex's ``energy`` and ``movement_energy`` are recomputed
+    from the cell's profiles at the schedule's durations (:func:`recompute_energy`) and
+    must agree within :data:`FIGURE_RTOL` (relative) or :data:`FIGURE_ATOL_J`; each
+    vertex's ``speed`` must be the joint-speed limit of its duration
+    (:func:`_stated_speed_violations`); ``energy.milp``, the linearised
     figure, must lie between the evaluated energy less the tangents' linearisation errors
     (eq. 3.37) and the evaluated energy.  Vertices whose energy came from the estimator are
     not recomputed (nor, then, the totals).
@@ -468,12 +511,11 @@ def check_stated_figures(
     -------
     (violations, figures checked)
     """
-    bad: list[Violation] = []
+    bad, checked = _stated_speed_violations(graph.cell, schedule)
     measured = try_measured_energy(graph)
     if measured is None:
-        return bad, 0
+        return bad, checked
     evaluated = evaluate(graph, schedule, measured)
-    checked = 0
     sources = {
         str(v.get("name")): v.get("energy_source")
         for r in document.get("robots") or []
@@ -514,11 +556,10 @@ def check_stated_figures(
                 robot_measured = False
                 continue
             if name in evaluated.vertices:
-                compare(
-                    f"robots.{robot}.vertices.{name}.energy",
-                    v.get("energy"),
-                    evaluated.vertices[name][1],
-                )
+                draw, vertex_total = evaluated.vertices[name]
+                where = f"robots.{robot}.vertices.{name}"
+                compare(f"{where}.energy", v.get("energy"), vertex_total)
+                compare(f"{where}.movement_energy", v.get("movement_energy"), draw.movement_energy)
         if robot_measured and robot in evaluated.robots:
             compare(f"robots.{robot}.energy", r.get("energy"), evaluated.robots[robot])
     energy = document.get("energy")

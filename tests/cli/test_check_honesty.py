@@ -38,8 +38,9 @@ def test_untouched_schedule_passes_with_every_figure_checked(
 ) -> None:
     code, output = _check(tmp_path, figure_document)
     assert code == 0, output
-    # 5 vertex energies + 3 robot energies + evaluated, check.energy, milp, simulated
-    assert "12 stated figures checked" in output
+    # 5 vertices x (energy, movement_energy, speed) + 3 robot energies + evaluated,
+    # check.energy, milp, simulated energy and cycle time
+    assert "23 stated figures checked" in output
 
 
 def _set(document: dict[str, Any], where: str, factor: float) -> None:
@@ -70,6 +71,67 @@ def test_every_stated_figure_is_compared(
     code, output = _check(tmp_path, changed)
     assert code == 1, output
     assert "stated figure" in output
+
+
+VERTICES = [(0, 0), (1, 0), (1, 1), (2, 0), (2, 1)]
+"""(robot, vertex) of each of figure-2-1's five vertices in a schedule document."""
+
+STATED_FIGURES = [
+    "energy.evaluated",
+    "energy.milp",
+    "energy.simulated",
+    "check.energy",
+    "simulated_cycle_time",
+    *(f"robots.{r}.energy" for r in range(3)),
+    *(
+        f"robots.{r}.vertices.{v}.{key}"
+        for r, v in VERTICES
+        for key in ("energy", "movement_energy", "speed")
+    ),
+]
+"""Every figure a schedule document of figure-2-1 states about its schedule (23, as the
+check's summary counts them).  Not among them: the schedule itself (cycle time, starts,
+waits, durations: what is checked against the cell's constraints) and the solve's own
+record (gap, bound, solve_seconds, iterations), which says how it was found."""
+
+
+def test_the_list_of_stated_figures_is_complete(figure_document: dict[str, Any]) -> None:
+    def numbers(node: Any, path: str) -> list[str]:
+        if isinstance(node, dict):
+            return [n for k, v in node.items() for n in numbers(v, f"{path}.{k}".lstrip("."))]
+        if isinstance(node, list):
+            return [n for k, v in enumerate(node) for n in numbers(v, f"{path}.{k}")]
+        is_number = isinstance(node, int | float) and not isinstance(node, bool)
+        return [path] if is_number else []
+
+    schedule_and_solve_record = {
+        *("cycle_time", "start", "prior_wait", "movement", "post_wait"),
+        *("complementary_wait", "cycle_start", "initial_wait"),
+        *("gap", "bound", "solve_seconds"),
+    }
+    stated = [
+        p
+        for p in numbers(figure_document, "")
+        if not p.startswith("iterations.") and p.rsplit(".", 1)[-1] not in schedule_and_solve_record
+    ]
+    assert sorted(stated) == sorted(STATED_FIGURES)
+
+
+@pytest.mark.parametrize("where", STATED_FIGURES)
+def test_halving_any_stated_figure_is_caught(
+    tmp_path: Path, figure_document: dict[str, Any], where: str
+) -> None:
+    changed = copy.deepcopy(figure_document)
+    _set(changed, where, 0.5)
+    code, output = _check(tmp_path, changed)
+    assert code == 1, output
+    named = where.split(".")
+    if named[0] == "robots":  # violations name robots and vertices by name
+        robot = figure_document["robots"][int(named[1])]
+        named[1] = robot["name"]
+        if len(named) > 3:
+            named[3] = robot["vertices"][int(named[3])]["name"]
+    assert f"violated: stated figure at {'.'.join(named)}:" in output
 
 
 @pytest.mark.parametrize("factor", [1.0001, 0.99])
