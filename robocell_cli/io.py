@@ -156,17 +156,75 @@ def _reject_constant(value: str) -> float:
     raise ValueError(f"{value} is not a finite number")
 
 
+MAX_JSON_DEPTH = 64
+"""Deepest nesting of arrays and objects accepted in a JSON document (as for YAML cells,
+``cell.load.MAX_DEPTH``; robocell's documents nest at most 6 levels).  Python's parser
+raises ``RecursionError`` at about 1,000."""
+
+
+def _too_deep(text: str, file: str, line_offset: int) -> InputError | None:
+    """The located error for the first bracket nested deeper than :data:`MAX_JSON_DEPTH`
+    (outside strings), or ``None``; one linear scan."""
+    depth = 0
+    line, line_start = 1, 0
+    in_string = escaped = False
+    for k, char in enumerate(text):
+        if in_string:
+            if escaped:
+                escaped = False
+            elif char == "\\":
+                escaped = True
+            elif char == '"':
+                in_string = False
+        elif char == '"':
+            in_string = True
+        elif char in "[{":
+            depth += 1
+            if depth > MAX_JSON_DEPTH:
+                message = f"nested deeper than {MAX_JSON_DEPTH} levels"
+                problem = Problem(file, line + line_offset, k - line_start + 1, "", message)
+                return InputError([problem])
+        elif char in "]}":
+            depth -= 1
+        if char == "\n":
+            line, line_start = line + 1, k + 1
+    return None
+
+
 def parse_json(text: str, file: str, line_offset: int = 0) -> Any:
-    """Parse JSON text (NaN and Infinity rejected); a located :class:`InputError` if bad."""
+    """Parse JSON text (NaN and Infinity rejected, nesting at most :data:`MAX_JSON_DEPTH`
+    levels); a located :class:`InputError` if bad."""
     try:
-        return json.loads(text, parse_constant=_reject_constant)
+        data = json.loads(text, parse_constant=_reject_constant)
     except json.JSONDecodeError as exc:
         line = exc.lineno + line_offset
         raise InputError(
             [Problem(file, line, exc.colno, "", f"malformed JSON: {exc.msg}")]
         ) from None
+    except RecursionError:
+        too_deep = _too_deep(text, file, line_offset)
+        assert too_deep is not None  # Python's limit is far above MAX_JSON_DEPTH
+        raise too_deep from None
     except ValueError as exc:
         raise InputError.at(file, f"malformed JSON: {exc}") from None
+    if _nesting(data) > MAX_JSON_DEPTH:
+        too_deep = _too_deep(text, file, line_offset)
+        assert too_deep is not None
+        raise too_deep
+    return data
+
+
+def _nesting(data: Any) -> int:
+    """Depth of nested lists and dicts in parsed JSON (a scalar: 0), without recursion."""
+    deepest = 0
+    stack = [(data, 1)]
+    while stack:
+        node, depth = stack.pop()
+        children = node.values() if isinstance(node, dict) else node
+        if isinstance(node, dict | list):
+            deepest = max(deepest, depth)
+            stack.extend((child, depth + 1) for child in children)
+    return deepest
 
 
 def read_json(path: str | Path, max_bytes: int | None = None) -> Any:
