@@ -1,22 +1,28 @@
 """Files: the one reader of input files and the checked, atomic writer of every output file.
 
-Reading: :func:`read_text` and :func:`read_json` turn every OS, decoding and JSON error
-into an :class:`~robocell_cli.errors.InputError` naming the file (and the line and column
-of malformed JSON); cell files, schedule JSON, estimator models and batch baselines are
-all read through them.  A file over the input limit (:data:`DEFAULT_MAX_BYTES` unless
-:func:`input_limit` or a ``max_bytes`` argument raises it) is refused before it is read, with
-an :class:`InputTooLargeError`.
+Reading: :func:`read_bytes`, :func:`read_text` and :func:`read_json` turn every OS,
+decoding and JSON error into an :class:`~robocell_cli.errors.InputError` naming the file
+(and the line and column of malformed JSON); cell files, schedule JSON, estimator models,
+batch baselines and Bukata XML datasets are all read through them.  A file over the input
+limit (:data:`DEFAULT_MAX_BYTES` unless :func:`input_limit` or a ``max_bytes`` argument
+raises it) is refused before it is read, with an :class:`InputTooLargeError`; a pipe or a
+device is read up to one byte past the limit.
 
 Writing:
 
 * :func:`check_output_path` refuses, before any work is done, an output path that cannot be
   written: a directory, a missing parent directory, a parent that is not a directory or
-  not writable.  ``-`` means standard output.
+  not writable.  ``-`` means standard output.  :func:`check_not_an_input` refuses an
+  output path that is one of the command's input files.
 * :func:`write_atomic` writes a regular file atomically: the text goes to a temporary file in
   the target's directory, is flushed to disk and then renamed over the target, so a crash or
   an error never leaves a half-written file and never destroys what was there before.  A
   symbolic link is followed (its target is replaced, the link stays); a special file
   (``/dev/stdout``, a FIFO) is written in place; ``-`` is standard output.
+* :func:`write_files` writes several files into an output directory the command owns, all
+  or none (:func:`check_output_directory` and :func:`check_output_files` check them before
+  any work): an existing file is replaced only if the caller allows it, and a symbolic link
+  in the directory is never followed.
 * :func:`exclusive` takes an advisory lock (``.NAME.lock`` next to the file) so that two
   processes writing the same file refuse rather than lose one another's rows.
 """
@@ -24,12 +30,13 @@ Writing:
 from __future__ import annotations
 
 import contextlib
+import errno
 import json
 import os
 import stat
 import sys
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -107,23 +114,24 @@ def _size(n_bytes: int) -> str:
     return f"{mib:g} MiB ({n_bytes:,} bytes)"
 
 
-def read_text(path: str | Path, max_bytes: int | None = None) -> str:
-    """Read a UTF-8 text file, turning OS and decoding errors into an :class:`InputError`.
+def read_bytes(path: str | Path, max_bytes: int | None = None) -> bytes:
+    """Read a whole file as bytes, refusing one over the input limit before reading it.
 
     Parameters
     ----------
     path
         The file.
     max_bytes
-        Largest size accepted, bytes (default: :func:`current_input_limit`); a larger file is
-        refused before it is read (a pipe or device is read up to one byte past the limit).
+        Largest size accepted, bytes (default: :func:`current_input_limit`).  A regular
+        file larger than that is refused from its size, unread; a pipe or device (whose
+        size is unknown, ``/dev/zero`` has none) is read up to one byte past the limit.
 
     Raises
     ------
     InputTooLargeError
         If the file is larger than the limit.
     InputError
-        If it cannot be read or is not UTF-8 text.
+        If it cannot be read (missing, a directory, no permission, ...).
     """
     limit = current_input_limit() if max_bytes is None else max_bytes
     path = Path(path)
@@ -142,6 +150,28 @@ def read_text(path: str | Path, max_bytes: int | None = None) -> str:
         raise InputError([Problem(file, None, None, "", "is a directory, not a file")]) from None
     except OSError as exc:
         raise InputError([Problem(file, None, None, "", f"cannot read: {exc.strerror}")]) from None
+    return raw
+
+
+def read_text(path: str | Path, max_bytes: int | None = None) -> str:
+    """Read a UTF-8 text file, turning OS and decoding errors into an :class:`InputError`.
+
+    Parameters
+    ----------
+    path
+        The file.
+    max_bytes
+        Largest size accepted, bytes (see :func:`read_bytes`).
+
+    Raises
+    ------
+    InputTooLargeError
+        If the file is larger than the limit.
+    InputError
+        If it cannot be read or is not UTF-8 text.
+    """
+    file = str(path)
+    raw = read_bytes(path, max_bytes)
     if b"\x00" in raw:
         raise InputError([Problem(file, None, None, "", "not a text file (binary data)")])
     try:
@@ -184,7 +214,7 @@ class OutputPathError(RobocellError):
     exit_code = EXIT_BAD_INPUT
 
 
-def is_stdout(path: str | Path) -> bool:
+def is_stdout(path: str | Path | None) -> bool:
     """Whether ``path`` is ``-``, standard output."""
     return str(path) == STDOUT
 
@@ -229,6 +259,55 @@ def check_output_path(path: str | Path, what: str = "output") -> None:
         )
 
 
+def _mode_for(path: Path) -> int:
+    """The permissions a file written at ``path`` gets: those of the regular file there
+    (not followed if it is a link), else a plain ``open()``'s (mkstemp would give 0600)."""
+    try:
+        info = os.lstat(path)
+        if stat.S_ISREG(info.st_mode):
+            return stat.S_IMODE(info.st_mode)
+    except FileNotFoundError:
+        pass
+    umask = os.umask(0)
+    os.umask(umask)
+    return 0o666 & ~umask
+
+
+def same_file(output: str | Path, source: str | Path) -> bool:
+    """Whether writing ``output`` would overwrite the regular file ``source``.
+
+    Both must exist and be the same file (``os.path.samefile``: the same inode, whatever
+    the spelling, a symbolic link or a hard link).  Standard output, special files (a
+    terminal can be both ``/dev/stdin`` and ``/dev/stdout``) and missing files never are.
+    """
+    if is_stdout(output) or is_stdout(source):
+        return False
+    try:
+        return stat.S_ISREG(os.stat(source).st_mode) and os.path.samefile(output, source)
+    except OSError:
+        return False
+
+
+def check_not_an_input(
+    path: str | Path | None, inputs: Iterable[str | Path | None], what: str = "output"
+) -> None:
+    """Refuse an output path that is one of the command's input files, before any work.
+
+    Raises
+    ------
+    OutputPathError
+        If ``path`` is the same file as one of ``inputs`` (see :func:`same_file`).
+    """
+    if path is None:
+        return
+    for source in inputs:
+        if source is not None and same_file(path, source):
+            raise OutputPathError(
+                f"{what} {str(path)!r} is the input file {str(source)!r}; writing it would "
+                "destroy the input (choose another file)"
+            )
+
+
 def write_atomic(path: str | Path, data: str | bytes, make_parents: bool = False) -> None:
     """Write ``data`` to ``path``: atomically for a regular file, in place for a special one.
 
@@ -258,14 +337,7 @@ def write_atomic(path: str | Path, data: str | bytes, make_parents: bool = False
         directory.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=directory)
     try:
-        # mkstemp creates 0600; give the file the permissions it had, or a plain open()'s
-        if path.exists():
-            mode = stat.S_IMODE(path.stat().st_mode)
-        else:
-            umask = os.umask(0)
-            os.umask(umask)
-            mode = 0o666 & ~umask
-        os.fchmod(fd, mode)
+        os.fchmod(fd, _mode_for(path))
         with os.fdopen(fd, "wb") as handle:
             handle.write(raw)
             handle.flush()
@@ -274,6 +346,279 @@ def write_atomic(path: str | Path, data: str | bytes, make_parents: bool = False
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+class OutputExistsError(OutputPathError):
+    """A file of an output directory that exists (or is a symbolic link) and that the
+    caller did not allow to be replaced; :attr:`path` is the file."""
+
+    def __init__(self, path: Path, why: str) -> None:
+        self.path = path
+        super().__init__(f"{path}: {why}")
+
+
+def check_output_directory(directory: str | Path, what: str = "output directory") -> None:
+    """Refuse, before any work, an output directory in which no file can be created.
+
+    The directory may be missing (it is created when its files are written, see
+    :func:`write_files`); then its nearest existing ancestor must be a writable directory.
+
+    Raises
+    ------
+    OutputPathError
+        If ``directory`` is not a directory, or files (or the directory) cannot be created.
+    """
+    directory = Path(directory)
+    if os.path.lexists(directory) and not directory.is_dir():
+        raise OutputPathError(f"{what} {str(directory)!r} is not a directory")
+    if directory.is_dir():
+        if not os.access(directory, os.W_OK | os.X_OK):
+            raise OutputPathError(
+                f"{what} {str(directory)!r}: cannot create files in it (no write permission)"
+            )
+        return
+    ancestor = Path(os.path.abspath(directory)).parent
+    while not os.path.lexists(ancestor):
+        ancestor = ancestor.parent
+    if not ancestor.is_dir():
+        raise OutputPathError(f"{what} {str(directory)!r}: {str(ancestor)!r} is not a directory")
+    if not os.access(ancestor, os.W_OK | os.X_OK):
+        raise OutputPathError(
+            f"{what} {str(directory)!r}: cannot create it in {str(ancestor)!r} "
+            "(no write permission)"
+        )
+
+
+def check_output_files(
+    directory: str | Path,
+    names: Iterable[str],
+    *,
+    replace: bool = False,
+    inputs: Iterable[str | Path] = (),
+    what: str = "output directory",
+) -> list[Path]:
+    """Refuse, before any work, files of an output directory that may not be written.
+
+    Parameters
+    ----------
+    directory
+        The output directory (it may be missing: see :func:`check_output_directory`).
+    names
+        The file names to be written in it (plain names, no directory part).
+    replace
+        Allow existing files and symbolic links to be replaced (a link is replaced itself;
+        its target is never written).
+    inputs
+        The command's input files: never replaced, even with ``replace``.
+    what
+        How messages name the directory (e.g. ``--out``).
+
+    Returns
+    -------
+    list[Path]
+        The files, ``directory / name`` for each name.
+
+    Raises
+    ------
+    OutputExistsError
+        Without ``replace``, for the first name that exists (a file, a special file or a
+        symbolic link, dangling or not).
+    OutputPathError
+        If the directory cannot take files, a name is not a plain file name or is given
+        twice, a name is a directory, or it is an input file.
+    """
+    check_output_directory(directory, what)
+    directory = Path(directory)
+    sources = [os.stat(s) for s in inputs if os.path.isfile(s)]
+    targets: list[Path] = []
+    for name in names:
+        if name in ("", ".", "..") or Path(name).name != name:
+            raise OutputPathError(f"{what} {str(directory)!r}: {name!r} is not a file name")
+        target = directory / name
+        if target in targets:
+            raise OutputPathError(f"{target}: would be written twice")
+        targets.append(target)
+        try:
+            info = os.lstat(target)
+        except FileNotFoundError:
+            continue
+        except OSError as exc:
+            raise OutputPathError(f"{target}: cannot be checked: {exc.strerror}") from None
+        if stat.S_ISDIR(info.st_mode):
+            raise OutputPathError(f"{target}: is a directory")
+        if any((info.st_dev, info.st_ino) == (s.st_dev, s.st_ino) for s in sources):
+            raise OutputPathError(f"{target}: is an input file; it is never replaced")
+        if replace:
+            continue
+        if stat.S_ISLNK(info.st_mode):
+            raise OutputExistsError(
+                target,
+                f"is a symbolic link (to {os.readlink(target)!r}), which is never followed; "
+                "not replaced",
+            )
+        raise OutputExistsError(target, "already exists; not replaced")
+    return targets
+
+
+def write_files(
+    directory: str | Path,
+    files: Mapping[str, str | bytes],
+    *,
+    replace: bool = False,
+    inputs: Iterable[str | Path] = (),
+    what: str = "output directory",
+) -> list[Path]:
+    """Write several files into one directory: all of them, or none.
+
+    Every file is first written to a temporary file in ``directory`` (flushed to disk);
+    only then are the temporaries renamed into place, one by one.  On any failure (a full
+    disk, a permission, a file that appeared meanwhile, Ctrl-C) the files already renamed
+    are removed again (or, where they replaced a file, that file is put back), the
+    temporaries are removed and a directory this call created is removed: the directory is
+    left as it was.  A symbolic link in ``directory`` is never followed: it is refused, or,
+    with ``replace``, the link itself is replaced by the new file.
+
+    Parameters
+    ----------
+    directory
+        The output directory; created (with missing parents) if it does not exist.
+    files
+        File name -> content (text is written as UTF-8).
+    replace, inputs, what
+        See :func:`check_output_files`.
+
+    Returns
+    -------
+    list[Path]
+        The files written, in the order of ``files``.
+
+    Raises
+    ------
+    OutputExistsError, OutputPathError
+        As :func:`check_output_files`; an :class:`OutputPathError` naming the file also for
+        an OS error while writing.
+    """
+    sources = list(inputs)
+    targets = check_output_files(directory, list(files), replace=replace, inputs=sources, what=what)
+    contents = [data.encode("utf-8") if isinstance(data, str) else data for data in files.values()]
+    created = _make_directory(Path(directory))
+    temporaries: dict[Path, str] = {}
+    backups: dict[Path, Path] = {}
+    placed: list[Path] = []
+    current = Path(directory)
+    try:
+        for target, raw in zip(targets, contents, strict=True):
+            current = target
+            temporaries[target] = _write_temporary(target, raw)
+        for target in targets:
+            current = target
+            if os.path.lexists(target):  # allowed by check_output_files: replace is true
+                backups[target] = _backup(target)
+                os.replace(temporaries[target], target)
+            else:
+                _place_new(temporaries[target], target)
+            del temporaries[target]
+            placed.append(target)
+    except BaseException as exc:
+        for target in reversed(placed):
+            with contextlib.suppress(OSError):
+                if target in backups:
+                    os.replace(backups.pop(target), target)
+                else:
+                    os.unlink(target)
+        for target, backup in backups.items():  # backed up, not replaced yet
+            with contextlib.suppress(OSError):
+                if os.path.lexists(target):
+                    os.unlink(backup)
+                else:  # moved aside (no hard links): put back
+                    os.replace(backup, target)
+        for leftover in temporaries.values():
+            with contextlib.suppress(OSError):
+                os.unlink(leftover)
+        for made in reversed(created):
+            with contextlib.suppress(OSError):
+                made.rmdir()
+        if isinstance(exc, OSError):
+            raise OutputPathError(
+                f"{current}: cannot write: {exc.strerror or exc}; nothing was written"
+            ) from None
+        raise
+    for backup in backups.values():
+        with contextlib.suppress(OSError):
+            os.unlink(backup)
+    return targets
+
+
+def _make_directory(directory: Path) -> list[Path]:
+    """Create ``directory`` and its missing parents; the directories created, outermost
+    first."""
+    missing: list[Path] = []
+    walk = Path(os.path.abspath(directory))
+    while not os.path.lexists(walk):
+        missing.append(walk)
+        walk = walk.parent
+    created: list[Path] = []
+    try:
+        for path in reversed(missing):
+            path.mkdir()
+            created.append(path)
+    except BaseException as exc:
+        for made in reversed(created):
+            with contextlib.suppress(OSError):
+                made.rmdir()
+        if isinstance(exc, OSError):
+            raise OutputPathError(
+                f"{directory}: cannot create the directory: {exc.strerror or exc}"
+            ) from None
+        raise
+    return created
+
+
+def _write_temporary(target: Path, raw: bytes) -> str:
+    """``raw`` in a new temporary file next to ``target``, flushed to disk; its path."""
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    try:
+        os.fchmod(fd, _mode_for(target))
+        with os.fdopen(fd, "wb") as handle:
+            handle.write(raw)
+            handle.flush()
+            os.fsync(handle.fileno())
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return tmp
+
+
+def _place_new(temporary: str, target: Path) -> None:
+    """Rename ``temporary`` to ``target``, which must not exist: a hard link fails if
+    ``target`` appeared since it was checked, where a rename would replace it."""
+    try:
+        os.link(temporary, target, follow_symlinks=False)
+    except FileExistsError:
+        raise OutputExistsError(
+            target, "appeared while the files were written; not replaced"
+        ) from None
+    except OSError as exc:
+        if exc.errno not in (errno.EPERM, errno.EOPNOTSUPP, errno.EMLINK, errno.ENOSYS):
+            raise
+        os.replace(temporary, target)  # no hard links on this file system
+        return
+    os.unlink(temporary)
+
+
+def _backup(target: Path) -> Path:
+    """A hard link to ``target`` (a link itself, not followed) to put back on failure."""
+    while True:
+        backup = target.with_name(f".{target.name}.{os.urandom(4).hex()}.bak")
+        try:
+            os.link(target, backup, follow_symlinks=False)
+        except FileExistsError:
+            continue
+        except OSError as exc:
+            if exc.errno not in (errno.EPERM, errno.EOPNOTSUPP, errno.EMLINK, errno.ENOSYS):
+                raise
+            os.rename(target, backup)  # no hard links: moved aside, put back on failure
+        return backup
 
 
 class OutputLockedError(OutputPathError):
