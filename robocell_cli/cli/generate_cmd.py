@@ -9,7 +9,7 @@ from typing import Annotated
 import typer
 
 from robocell_cli.cli.common import UsageError, handles_errors, stdout
-from robocell_cli.cli.import_ import write_cell
+from robocell_cli.cli.import_ import ForceFlag, write_cells
 from robocell_cli.generator import GeneratorParameters, generate_cell, parse_cfg
 
 
@@ -29,6 +29,7 @@ def generate(
     out: Annotated[
         Path, typer.Option("--out", "-o", help="Directory for the cell files (<name>.yaml).")
     ] = Path("."),
+    force: ForceFlag = False,
     solver: Annotated[
         str, typer.Option("--solver", help="MILP backend that sets the cycle time.")
     ] = "scip",
@@ -39,6 +40,7 @@ def generate(
     subtasks in any order, puts the part on the next table and returns home; every static
     activity has alternative positions, every succession alternative paths.  The cycle time
     is a dilatation of the shortest cycle of a default choice (robocell_cli/generator).
+    Every cell file is written, or none: an existing one is replaced only with --force.
     """
     if count < 1:
         raise UsageError(f"--count must be >= 1, got {count}")
@@ -54,9 +56,9 @@ def generate(
         params = replace(params, robots=robots)
     except ValueError as exc:
         raise UsageError(f"--robots: {exc}") from None
-    for k in range(count):
-        cell = generate_cell(params, seed + k, solver=solver)
-        path = write_cell(cell, out)
+    cells = [generate_cell(params, seed + k, solver=solver) for k in range(count)]
+    paths = write_cells(cells, out, force=force)
+    for cell, path in zip(cells, paths, strict=True):
         stdout.print(
             f"wrote {path}: cell {cell.name!r}, {len(cell.robots)} robots, "
             f"{sum(len(r.vertices) for r in cell.robots)} vertices, "

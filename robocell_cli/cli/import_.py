@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Annotated
 import typer
 
 from robocell_cli.cli.common import UsageError, handles_errors, stdout
-from robocell_cli.io import write_atomic
+from robocell_cli.io import OutputExistsError
 
 if TYPE_CHECKING:
     from robocell_cli.cell.model import Cell
@@ -38,24 +38,70 @@ def _summary(cell: Cell) -> str:
     )
 
 
-def write_cell(cell: Cell, out: Path) -> Path:
-    """Write a cell atomically as ``OUT/<name>.yaml`` and return that path.
+ForceFlag = Annotated[
+    bool,
+    typer.Option(
+        "--force",
+        help="Replace cell files that exist in DIR (a symbolic link is replaced itself, "
+        "never its target).",
+    ),
+]
+
+
+def _with_force_advice(exc: OutputExistsError) -> UsageError:
+    return UsageError(f"{exc}; give --force to replace it")
+
+
+def check_cell_files(
+    names: list[str], out: Path, *, force: bool, inputs: tuple[Path, ...] = ()
+) -> None:
+    """Refuse, before any work, cell files ``OUT/<name>.yaml`` that may not be written.
 
     Raises
     ------
     UsageError
-        If ``out`` exists and is not a directory, or the file cannot be written.
+        If ``out`` cannot take files, or (without ``force``) one of them exists or is a
+        symbolic link; the message names the file and says ``--force``.
     """
-    if out.exists() and not out.is_dir():
-        raise UsageError(f"--out {out} is not a directory")
-    target = out / f"{cell.name}.yaml"
-    try:
-        from robocell_cli.cell.load import dump_cell
+    from robocell_cli.io import check_output_files
 
-        write_atomic(target, dump_cell(cell), make_parents=True)
-    except OSError as exc:
-        raise UsageError(f"cannot write {target}: {exc.strerror or exc}") from None
-    return target
+    try:
+        check_output_files(
+            out, [f"{n}.yaml" for n in names], replace=force, inputs=inputs, what="--out"
+        )
+    except OutputExistsError as exc:
+        raise _with_force_advice(exc) from None
+
+
+def write_cells(
+    cells: list[Cell], out: Path, *, force: bool, inputs: tuple[Path, ...] = ()
+) -> list[Path]:
+    """Write each cell as ``OUT/<name>.yaml``, all of them or none (``io.write_files``).
+
+    ``OUT`` is created if missing.  Without ``force`` an existing file (or a symbolic link)
+    is refused; with it, replaced (a link itself, never its target).  An input file is never
+    replaced.
+
+    Returns
+    -------
+    list[Path]
+        The files written, one per cell.
+
+    Raises
+    ------
+    UsageError
+        If a file exists (without ``force``); the message names it and says ``--force``.
+    OutputPathError
+        If ``out`` cannot take the files or a write fails (then nothing is written).
+    """
+    from robocell_cli.cell.load import dump_cell
+    from robocell_cli.io import write_files
+
+    files = {f"{cell.name}.yaml": dump_cell(cell) for cell in cells}
+    try:
+        return write_files(out, files, replace=force, inputs=inputs, what="--out")
+    except OutputExistsError as exc:
+        raise _with_force_advice(exc) from None
 
 
 @import_app.command("bukata")
@@ -68,15 +114,23 @@ def bukata(
         ),
     ],
     out: Annotated[
-        Path, typer.Option("--out", "-o", help="Directory for the cell files (<name>.yaml).")
+        Path,
+        typer.Option(
+            "--out", "-o", help="Directory for the cell files (<name>.yaml); created if missing."
+        ),
     ] = Path("."),
+    force: ForceFlag = False,
 ) -> None:
     """Import a Bukata et al. robotic-cell dataset (XML): one fully cyclic cell per instance.
 
+    Every cell file is written, or none: an existing one is replaced only with --force.
     See docs/bukata-format.md for how its elements map onto cell keys and what is refused.
     """
     from robocell_cli.importers.bukata import import_bukata
+    from robocell_cli.io import check_output_directory
 
-    for cell in import_bukata(file):
-        path = write_cell(cell, out)
+    check_output_directory(out, "--out")
+    cells = import_bukata(file)
+    paths = write_cells(cells, out, force=force, inputs=(file,))
+    for cell, path in zip(cells, paths, strict=True):
         stdout.print(f"wrote {path}: cell {cell.name!r}, {_summary(cell)}", markup=False)

@@ -52,6 +52,7 @@ from robocell_cli.importers.bukata.xmltree import (
     parse_xml,
     safe_name,
 )
+from robocell_cli.io import read_bytes as read_within_limit
 
 __all__ = [
     "XmlElement",
@@ -68,16 +69,15 @@ __all__ = [
 
 
 def read_bytes(path: Path) -> bytes:
-    """Read a file, turning OS errors into an :class:`InputError`."""
-    file = str(path)
-    try:
-        return path.read_bytes()
-    except FileNotFoundError:
-        raise InputError([Problem(file, None, None, "", "no such file")]) from None
-    except IsADirectoryError:
-        raise InputError([Problem(file, None, None, "", "is a directory, not a file")]) from None
-    except OSError as exc:
-        raise InputError([Problem(file, None, None, "", f"cannot read: {exc.strerror}")]) from None
+    """Read a dataset file within the input limit (:func:`robocell_cli.io.read_bytes`).
+
+    Raises
+    ------
+    InputError
+        If it cannot be read; an :class:`~robocell_cli.io.InputTooLargeError` if it is
+        larger than the input limit (a pipe or device is read up to one byte past it).
+    """
+    return read_within_limit(path)
 
 
 def cells_from_xml(data: bytes, file: str = "<string>", stem: str = "bukata") -> list[Cell]:

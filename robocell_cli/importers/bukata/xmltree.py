@@ -18,6 +18,12 @@ _INTEGER = re.compile(r"[+-]?\d+")
 _NAME_CHAR = re.compile(r"[^A-Za-z0-9_.\- ]")
 _TRUE, _FALSE = ("true", "1"), ("false", "0")
 
+MAX_XML_DEPTH = 64
+"""Deepest element nesting read.  The dataset format nests 10 deep at most (``dataset >
+instance > robots > robot > activities > dynamic-activity > movements > movement >
+energy-function > monomial``); a deeper document is refused while it is parsed, before the
+recursive stages (element paths, records) could exhaust Python's stack."""
+
 
 # -- a small XML tree that knows its source lines ----------------------------------------
 
@@ -85,7 +91,8 @@ def parse_xml(data: bytes, file: str) -> XmlElement:
     Raises
     ------
     InputError
-        If the document is not well-formed XML or has a document type declaration.
+        If the document is not well-formed XML, has a document type declaration or nests
+        elements deeper than :data:`MAX_XML_DEPTH`.
     """
     for marker in (b"<!DOCTYPE", b"<!ENTITY"):
         at = data.find(marker)
@@ -102,6 +109,9 @@ def parse_xml(data: bytes, file: str) -> XmlElement:
         raise InputError([_dtd_problem(file, parser.CurrentLineNumber)])
 
     def start(tag: str, attrs: dict[str, str]) -> None:
+        if len(stack) >= MAX_XML_DEPTH:
+            message = f"elements nested deeper than {MAX_XML_DEPTH} levels (at <{tag}>)"
+            raise InputError([Problem(file, parser.CurrentLineNumber, None, "", message)])
         element = XmlElement(tag, dict(attrs), parser.CurrentLineNumber)
         (stack[-1].children if stack else roots).append(element)
         stack.append(element)
