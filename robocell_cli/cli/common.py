@@ -84,16 +84,21 @@ def parse_key_values(items: list[str] | None, option: str) -> dict[str, str]:
     return out
 
 
-def check_outputs(*options: tuple[str, object | None]) -> None:
+def check_outputs(
+    *options: tuple[str, object | None], inputs: tuple[object | None, ...] = ()
+) -> None:
     """Refuse, before any work, output paths that cannot be written (exit 2).
 
-    ``options`` are ``(option name, path or None)`` pairs, e.g. ``("--out", out)``.
+    ``options`` are ``(option name, path or None)`` pairs, e.g. ``("--out", out)``;
+    ``inputs`` are the command's input files, which no output may be (``io.same_file``).
     """
-    from robocell_cli.io import check_output_path
+    from robocell_cli.io import check_not_an_input, check_output_path
 
+    sources = [str(p) for p in inputs if p is not None]
     for option, path in options:
         if path is not None:
             check_output_path(str(path), option)
+            check_not_an_input(str(path), sources, option)
 
 
 def require_robot_models(cell: Any, path: object, what: str) -> None:

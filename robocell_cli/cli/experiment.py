@@ -24,6 +24,17 @@ from robocell_cli.cli.common import (
     stdout,
 )
 
+TABLE_KEYS = ("5.1", "5.2", "5.3", "5.4")
+"""The thesis's tables, each written as ``table-5-N.csv`` by ``--out-dir``."""
+
+
+def _table_file(key: str) -> str:
+    return f"table-{key.replace('.', '-')}.csv"
+
+
+OUT_DIR_FILES = ("experiment.json", *(_table_file(k) for k in TABLE_KEYS), "tables.md")
+"""The files ``--out-dir`` writes (all of them, or none)."""
+
 
 def _csv(rows: list[dict[str, Any]]) -> str:
     buffer = io.StringIO()
@@ -61,7 +72,11 @@ def experiment(
     simulator_option: SimulatorOptions = None,
     out_dir: Annotated[
         Path | None,
-        typer.Option("--out-dir", help="Write experiment.json, tables-5-*.csv, tables.md."),
+        typer.Option(
+            "--out-dir",
+            help="Write experiment.json, table-5-*.csv, tables.md (all or none; created if "
+            "missing, files there replaced).",
+        ),
     ] = None,
     as_json: JsonFlag = False,
     plot: Annotated[
@@ -88,13 +103,13 @@ def experiment(
         raise UsageError(f"--baseline must be fastest-earliest or solver-first, got {baseline!r}")
     from robocell_cli import api
     from robocell_cli.cell.load import load_cell
-    from robocell_cli.io import write_atomic
+    from robocell_cli.io import check_output_files, write_files
     from robocell_cli.studies.experiment import markdown_tables, run_experiment, tables
 
     plot_option_check(plot)
-    check_outputs(("--plot", plot))
-    if out_dir is not None and out_dir.exists() and not out_dir.is_dir():
-        raise UsageError(f"--out-dir {str(out_dir)!r} is not a directory")
+    check_outputs(("--plot", plot), inputs=tuple(cells))
+    if out_dir is not None:  # before any work: the directory, its files, the inputs
+        check_output_files(out_dir, OUT_DIR_FILES, replace=True, inputs=cells, what="--out-dir")
     sim_options = parse_key_values(simulator_option, "--simulator-option")
     from robocell_cli.solve.options import OptimiseOptions
 
@@ -131,13 +146,13 @@ def experiment(
         ]
         plots.save(plots.pareto(points), plot)
     if out_dir is not None:
-        write_atomic(
-            out_dir / "experiment.json", json.dumps(docs, indent=2) + "\n", make_parents=True
-        )
-        for key in ("5.1", "5.2", "5.3", "5.4"):
+        files = {"experiment.json": json.dumps(docs, indent=2) + "\n"}
+        for key in TABLE_KEYS:
             rows = [row for r in results for row in tables(r)[key]]
-            write_atomic(out_dir / f"table-{key.replace('.', '-')}.csv", _csv(rows))
-        write_atomic(out_dir / "tables.md", markdown_tables(results))
+            files[_table_file(key)] = _csv(rows)
+        files["tables.md"] = markdown_tables(results)
+        # all or nothing; existing files replaced, a symbolic link itself (never followed)
+        write_files(out_dir, files, replace=True, inputs=cells, what="--out-dir")
     if as_json:
         echo_json(json.dumps(docs, indent=2))
         return

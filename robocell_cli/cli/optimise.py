@@ -112,7 +112,12 @@ def optimise(
     ] = DEFAULTS.max_iterations,
     as_json: JsonFlag = False,
     out: Annotated[
-        Path | None, typer.Option("--out", "-o", help="Write the JSON result to FILE.")
+        Path | None,
+        typer.Option(
+            "--out",
+            "-o",
+            help="Write the JSON result to FILE (-: stdout, which then holds it alone).",
+        ),
     ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress on stderr.")] = False,
     plot: Annotated[
@@ -142,7 +147,7 @@ def optimise(
     """
     from robocell_cli import api
     from robocell_cli.cell.load import load_cell
-    from robocell_cli.io import write_atomic
+    from robocell_cli.io import is_stdout, write_atomic
     from robocell_cli.output.report import print_result, to_json
 
     if anytime:
@@ -180,7 +185,7 @@ def optimise(
         simulator_options=parse_key_values(simulator_option, "--simulator-option"),
     )
     plot_option_check(plot)
-    check_outputs(("--out", out), ("--plot", plot))
+    check_outputs(("--out", out), ("--plot", plot), inputs=(cell,))
     model = load_cell(cell)
     if energy == "estimator":
         require_robot_models(model, cell, "--energy estimator")
@@ -212,10 +217,11 @@ def optimise(
     text = to_json(result.to_dict())
     if out is not None:
         write_atomic(out, text + "\n")
-    if as_json:
-        echo_json(text)
-    else:
-        print_result(stdout.console, result)
+    if not is_stdout(out):  # with --out - stdout holds the JSON document alone
+        if as_json:
+            echo_json(text)
+        else:
+            print_result(stdout.console, result)
     if stopped is not None:
         stderr.print(
             "stopped: interrupted; the best schedule so far is reported "
@@ -266,7 +272,7 @@ def run_anytime_command(
     """``optimise --anytime``: check options, run the anytime solve, simulate, report."""
     from robocell_cli import api
     from robocell_cli.cell.load import load_cell
-    from robocell_cli.io import write_atomic
+    from robocell_cli.io import is_stdout, write_atomic
     from robocell_cli.milp.backends import quiet_native_noise
     from robocell_cli.output.report import anytime_document, print_result, to_json, with_extra
     from robocell_cli.solve.anytime import AnytimeOptions, Progress
@@ -282,7 +288,7 @@ def run_anytime_command(
         cycle=cycle, relax=relax, solver=solver, time_limit=time_limit, gap=gap, threads=threads
     )
     plot_option_check(plot)
-    check_outputs(("--out", out), ("--plot", plot))
+    check_outputs(("--out", out), ("--plot", plot), inputs=(cell_path,))
     model = load_cell(cell_path)
     sim = api.make_simulator(model, simulator, parse_key_values(sim_options, "--simulator-option"))
     show = not quiet and is_interactive()
@@ -334,10 +340,11 @@ def run_anytime_command(
     text = to_json(doc)
     if out is not None:
         write_atomic(out, text + "\n")
-    if as_json:
-        echo_json(text)
-    else:
-        print_result(stdout.console, outcome)
+    if not is_stdout(out):  # with --out - stdout holds the JSON document alone
+        if as_json:
+            echo_json(text)
+        else:
+            print_result(stdout.console, outcome)
     if result.stopped == "interrupted":
         stderr.print(
             "stopped: interrupted; the best schedule so far is reported"

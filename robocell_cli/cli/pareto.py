@@ -47,11 +47,11 @@ def pareto(
         raise UsageError(f"--relax must be positive, got {relax}")
     from robocell_cli import api
     from robocell_cli.cell.load import load_cell
-    from robocell_cli.io import write_atomic
+    from robocell_cli.io import is_stdout, write_atomic
     from robocell_cli.studies.experiment import pareto as sweep
 
     plot_option_check(plot)
-    check_outputs(("--out", out), ("--plot", plot))
+    check_outputs(("--out", out), ("--plot", plot), inputs=(cell,))
     model = load_cell(cell)
     sim = api.make_simulator(
         model, simulator, parse_key_values(simulator_option, "--simulator-option")
@@ -78,6 +78,8 @@ def pareto(
             ),
             plot,
         )
+    if is_stdout(out):  # stdout holds the JSON document alone
+        return
     if as_json:
         echo_json(text)
         return

@@ -21,7 +21,7 @@ from robocell_cli.cli.common import (
     plot_option_check,
     stdout,
 )
-from robocell_cli.io import write_atomic
+from robocell_cli.io import is_stdout, write_atomic
 
 
 @handles_errors
@@ -62,7 +62,7 @@ def simulate(
     if sum(x is not None for x in (speed, schedule, cycle)) > 1:
         raise UsageError("give one of --speed, --cycle and --schedule")
     plot_option_check(plot)
-    check_outputs(("--out", out), ("--plot", plot))
+    check_outputs(("--out", out), ("--plot", plot), inputs=(cell, schedule))
     model = load_cell(cell)
     plan = load_schedule(schedule) if schedule is not None else None
     if plan is not None:
@@ -102,6 +102,8 @@ def simulate(
         plots.save(plots.gantt(build_graph(model), run.schedule, outcome.collisions), plot)
     if out is not None:
         write_atomic(out, text + "\n")
+    if is_stdout(out):  # stdout holds the JSON document alone
+        return
     if as_json:
         echo_json(text)
         return
