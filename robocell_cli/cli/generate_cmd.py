@@ -9,8 +9,16 @@ from typing import Annotated
 import typer
 
 from robocell_cli.cli.common import UsageError, handles_errors, stdout
-from robocell_cli.cli.import_ import ForceFlag, write_cells
-from robocell_cli.generator import GeneratorParameters, generate_cell, parse_cfg
+from robocell_cli.cli.import_ import ForceFlag, check_cell_files, write_cells
+from robocell_cli.errors import NoScheduleError
+from robocell_cli.generator import (
+    MAX_ROBOTS,
+    MIN_ROBOTS,
+    GeneratorParameters,
+    default_name,
+    generate_cell,
+    load_cfg,
+)
 
 
 @handles_errors
@@ -27,7 +35,10 @@ def generate(
         ),
     ] = None,
     out: Annotated[
-        Path, typer.Option("--out", "-o", help="Directory for the cell files (<name>.yaml).")
+        Path,
+        typer.Option(
+            "--out", "-o", help="Directory for the cell files (<name>.yaml); created if missing."
+        ),
     ] = Path("."),
     force: ForceFlag = False,
     solver: Annotated[
@@ -44,20 +55,23 @@ def generate(
     """
     if count < 1:
         raise UsageError(f"--count must be >= 1, got {count}")
-    params = GeneratorParameters()
-    if config is not None:
+    if not MIN_ROBOTS <= robots <= MAX_ROBOTS:
+        raise UsageError(f"--robots must be in {MIN_ROBOTS}..{MAX_ROBOTS}, got {robots}")
+    if config is None:
+        params = replace(GeneratorParameters(), robots=robots)
+    else:
+        params = load_cfg(config, robots=robots)
+    seeds = range(seed, seed + count)
+    inputs = () if config is None else (config,)
+    # the names are known before the (slow) solves: refuse existing files first
+    check_cell_files([default_name(params, s) for s in seeds], out, force=force, inputs=inputs)
+    cells = []
+    for s in seeds:
         try:
-            params = parse_cfg(config.read_text(encoding="utf-8"))
-        except OSError as exc:
-            raise UsageError(f"cannot read {config}: {exc.strerror or exc}") from None
-        except ValueError as exc:
-            raise UsageError(f"{config}: not a generator configuration: {exc}") from None
-    try:
-        params = replace(params, robots=robots)
-    except ValueError as exc:
-        raise UsageError(f"--robots: {exc}") from None
-    cells = [generate_cell(params, seed + k, solver=solver) for k in range(count)]
-    paths = write_cells(cells, out, force=force)
+            cells.append(generate_cell(params, s, solver=solver))
+        except NoScheduleError as exc:
+            raise NoScheduleError(f"{exc}; try another --seed") from None
+    paths = write_cells(cells, out, force=force, inputs=inputs)
     for cell, path in zip(cells, paths, strict=True):
         stdout.print(
             f"wrote {path}: cell {cell.name!r}, {len(cell.robots)} robots, "

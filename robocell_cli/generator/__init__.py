@@ -26,6 +26,23 @@ whose phases could be ordered across the cycle boundary at a short cycle time ma
 impossible to order at a longer one.  On the 12-robot set this happens for seed 2 (the
 default choice has no schedule at any cycle time from the dilated one on).)
 
+Every robot of a line runs at the one cycle time, but each draws its own durations and stay
+limits: a robot's default choice cannot take longer than the sum of its longest movements
+and its stay limits, nor less than the sum of its shortest movements and post-waits.  Where
+a robot's longest cycle is shorter than another's shortest (2 robots, seed 179: R1 at most
+48.4 s, R2 at least 49.7 s), the line has no common cycle time; the generator then lifts
+the stay limit of that robot's home vertex (``max_stay: null``: it may wait at home as long
+as the line needs, :func:`_lift_short_robots`).  Only such cells change: without the repair
+they had no schedule at all.  A line whose default choice still has no schedule (its zones
+or hand-overs cannot be ordered at any cycle time) is refused with a
+:class:`~robocell_cli.errors.NoScheduleError`.
+
+The parameters are bounded (:func:`parameter_problems`: at most :data:`MAX_POINTS`
+positions per static activity, :data:`MAX_SEQUENCES` sequences of at most
+:data:`MAX_SEQUENCE_LENGTH` subtasks, :data:`MAX_COLLISIONS` zones, :data:`MAX_POWER_MODES`
+power modes, a dilatation of at most :data:`MAX_DILATATION`), so that drawing a cell takes
+seconds, not minutes; :func:`parse_cfg` reports each bad ``.cfg`` value with its line.
+
 All randomness comes from one ``random.Random(seed)``: the same parameters and seed give
 the same cell.
 """
@@ -33,12 +50,16 @@ the same cell.
 from __future__ import annotations
 
 import itertools
+import math
 import random
 from dataclasses import dataclass, replace
+from pathlib import Path
 from typing import Any
 
 from robocell_cli.cell.graph import CellGraph, build_graph
 from robocell_cli.cell.model import Cell
+from robocell_cli.errors import InputError, NoScheduleError, Problem
+from robocell_cli.io import read_text
 from robocell_cli.milp.backends import SolveOptions
 from robocell_cli.solve.optimise import fastest_at_cycle, optimise_time
 
@@ -47,6 +68,33 @@ Range = tuple[float, float]
 _EXACT = SolveOptions(time_limit=None, threads=1)
 """The generator's solves: no time limit (a limit would make the cell depend on the
 machine's load), one thread (deterministic)."""
+
+MIN_ROBOTS, MAX_ROBOTS = 2, 12
+"""Robots of a line."""
+MAX_POINTS = 10
+"""Alternative positions per static activity (the public ``.cfg`` sets: at most 4).  A
+succession along the default order gets a path for every pair of positions, so paths grow
+with the square of this."""
+MAX_SEQUENCES = 10
+"""Serial sequences per robot (the public sets: at most 4)."""
+MAX_SEQUENCE_LENGTH = 10
+"""Subtasks per sequence (the public sets: at most 5)."""
+MAX_COLLISIONS = 10_000
+"""Collision zones per cell (the public ``large_cells.cfg``: 1,000 to 2,000)."""
+MAX_POWER_MODES = 10
+"""Power modes, motors on included (the public sets: 3)."""
+MAX_DILATATION = 10.0
+"""Largest dilatation factor (the public sets: at most 1.5)."""
+MAX_DEGREE = 6
+"""Largest absolute degree of an energy function (the cell format's limit)."""
+
+
+class ParameterError(ValueError):
+    """Invalid generator parameters; :attr:`problems` lists (attribute, message) pairs."""
+
+    def __init__(self, problems: list[tuple[str, str]]) -> None:
+        self.problems = problems
+        super().__init__("; ".join(f"{name}: {message}" for name, message in problems))
 
 
 @dataclass(frozen=True)
@@ -98,61 +146,241 @@ class GeneratorParameters:
     idle_modes: Range = (0, 2)
 
     def __post_init__(self) -> None:
-        if not 2 <= self.robots <= 12:
-            raise ValueError(f"robots must be in 2..12, got {self.robots}")
-        if len(self.mode_power) != len(self.mode_min_idle) or not self.mode_power:
-            raise ValueError("give a power and a minimal idle range for every power mode")
-        if len(self.energy_coefficients) != len(self.degrees):
-            raise ValueError("give one coefficient range per degree")
+        problems = parameter_problems(self)
+        if problems:
+            raise ParameterError(problems)
 
 
-def parse_cfg(text: str) -> GeneratorParameters:
+def _range_problem(
+    r: Range, *, minimum: float, strict: bool = False, maximum: float | None = None
+) -> str | None:
+    """What is wrong with a (low, high) range, or ``None``."""
+    if len(r) != 2:
+        return f"expected a (low, high) pair, got {len(r)} value(s)"
+    low, high = r
+    if not all(isinstance(x, int | float) and math.isfinite(x) for x in r):
+        return f"must be finite numbers, got {low!r} {high!r}"
+    if low < minimum or (strict and low == minimum):
+        return f"must be {'>' if strict else '>='} {minimum:g}, got {low:g}"
+    if low > high:
+        return f"low {low:g} is above high {high:g}"
+    if maximum is not None and high > maximum:
+        return f"must be at most {maximum:g}, got {high:g}"
+    return None
+
+
+def _count_problem(r: Range, minimum: int, maximum: int) -> str | None:
+    """What is wrong with an integer (low, high) range, or ``None``."""
+    problem = _range_problem(r, minimum=minimum, maximum=maximum)
+    if problem is None and any(x != int(x) for x in r):
+        return f"must be integers, got {r[0]:g} {r[1]:g}"
+    return problem
+
+
+def parameter_problems(params: GeneratorParameters) -> list[tuple[str, str]]:
+    """Every invalid or unbounded value of ``params``, as (attribute, message) pairs."""
+    problems: list[tuple[str, str]] = []
+
+    def note(name: str, problem: str | None) -> None:
+        if problem is not None:
+            problems.append((name, problem))
+
+    if isinstance(params.robots, bool) or not isinstance(params.robots, int):
+        note("robots", f"must be an integer, got {params.robots!r}")
+    elif not MIN_ROBOTS <= params.robots <= MAX_ROBOTS:
+        note("robots", f"must be in {MIN_ROBOTS}..{MAX_ROBOTS}, got {params.robots}")
+    if not 1 <= len(params.mode_power) <= MAX_POWER_MODES:
+        note("mode_power", f"give 1 to {MAX_POWER_MODES} power modes, got {len(params.mode_power)}")
+    if len(params.mode_min_idle) != len(params.mode_power):
+        note("mode_min_idle", "give a minimal idle range for every power mode")
+    for name in ("mode_power", "mode_min_idle"):
+        for k, r in enumerate(getattr(params, name)):
+            problem = _range_problem(r, minimum=0.0)
+            note(name, problem and f"mode {k + 1}: {problem}")
+    note("movement_min", _range_problem(params.movement_min, minimum=0.0, strict=True))
+    note("movement_prolongation", _range_problem(params.movement_prolongation, minimum=0.0))
+    if len(params.energy_coefficients) != len(params.degrees):
+        note("energy_coefficients", "give one coefficient range per degree")
+    for d, r in zip(params.degrees, params.energy_coefficients, strict=False):
+        problem = _range_problem(r, minimum=0.0)
+        note("energy_coefficients", problem and f"degree {d}: {problem}")
+    if not params.degrees or len(set(params.degrees)) != len(params.degrees):
+        note("degrees", "give distinct degrees")
+    if any(abs(d) > MAX_DEGREE for d in params.degrees):
+        note("degrees", f"must lie in -{MAX_DEGREE}..{MAX_DEGREE}, got {list(params.degrees)}")
+    note("static_min", _range_problem(params.static_min, minimum=0.0))
+    note("static_prolongation", _range_problem(params.static_prolongation, minimum=0.0))
+    note("points", _count_problem(params.points, 1, MAX_POINTS))
+    note("sequences", _count_problem(params.sequences, 1, MAX_SEQUENCES))
+    note("sequence_length", _count_problem(params.sequence_length, 1, MAX_SEQUENCE_LENGTH))
+    note("collisions", _count_problem(params.collisions, 0, MAX_COLLISIONS))
+    note("dilatation", _range_problem(params.dilatation, minimum=1.0, maximum=MAX_DILATATION))
+    note("idle_modes", _count_problem(params.idle_modes, 0, max(0, len(params.mode_power) - 1)))
+    return problems
+
+
+CFG_GROUPS = (
+    ("robots", 1),
+    ("mode_power", -2),
+    ("mode_min_idle", -2),
+    ("movement", 4),
+    ("energy_coefficients", -2),
+    ("degrees", 2),
+    ("static", 4),
+    ("points", 2),
+    ("sequences", 2),
+    ("sequence_length", 2),
+    ("vertex_degree", 2),
+    ("table_handover_probability", 1),
+    ("robot_handover_probability", 1),
+    ("collisions", 2),
+    ("dilatation", 2),
+)
+"""The value lines of a generator ``.cfg`` file, in order: the name robocell gives each in
+messages, and how many values it holds (negative: any positive multiple of that many)."""
+
+_CFG_GROUP_OF = {
+    "robots": "robots",
+    "mode_power": "mode_power",
+    "idle_modes": "mode_power",
+    "mode_min_idle": "mode_min_idle",
+    "movement_min": "movement",
+    "movement_prolongation": "movement",
+    "energy_coefficients": "energy_coefficients",
+    "degrees": "degrees",
+    "static_min": "static",
+    "static_prolongation": "static",
+    "points": "points",
+    "sequences": "sequences",
+    "sequence_length": "sequence_length",
+    "collisions": "collisions",
+    "dilatation": "dilatation",
+}
+"""The ``.cfg`` line that gives each attribute of :class:`GeneratorParameters`."""
+
+
+def parse_cfg(text: str, file: str = "<cfg>", robots: int | None = None) -> GeneratorParameters:
     """Parameters from a generator ``.cfg`` text (``#`` comments, one value group a line).
 
-    The groups, in order: robots; mode powers; mode minimal idle times; movement minimal
-    duration and prolongation; energy coefficients; degree range; static minimal duration
-    and prolongation; points per static activity; serial sequences; sequence length;
-    vertex degree (not used: the order graph follows from the sequences); table-handover
-    probability; robot-handover probability; collisions; dilatation.
+    The groups, in order (:data:`CFG_GROUPS`): robots; mode powers; mode minimal idle
+    times; movement minimal duration and prolongation; energy coefficients; degree range;
+    static minimal duration and prolongation; points per static activity; serial sequences;
+    sequence length; vertex degree (not used: the order graph follows from the sequences);
+    table-handover probability; robot-handover probability; collisions; dilatation.
+
+    Parameters
+    ----------
+    text
+        The file's text.
+    file
+        File name used in problems.
+    robots
+        The robot count to use instead of the file's (whose line must still be a number).
 
     Raises
     ------
-    ValueError
-        If a group is missing or not numeric.
+    InputError
+        With one problem per bad line (file, line, group name): a missing or extra line, a
+        wrong number of values, a value that is not a finite number, or one out of range
+        or beyond the generator's bounds (:func:`parameter_problems`).
     """
-    groups = []
-    for raw in text.splitlines():
+    groups: list[list[float]] = []
+    lines: list[int] = []
+    problems: list[Problem] = []
+    for number, raw in enumerate(text.splitlines(), start=1):
         line = raw.split("#", 1)[0].strip()
-        if line:
-            groups.append([float(x) for x in line.split()])
-    if len(groups) < 15:
-        raise ValueError(f"expected 15 parameter lines, got {len(groups)}")
+        if not line:
+            continue
+        if len(groups) == len(CFG_GROUPS):
+            problems.append(
+                Problem(file, number, None, "", f"more than {len(CFG_GROUPS)} value lines")
+            )
+            break
+        key, size = CFG_GROUPS[len(groups)]
+        numbers = []
+        for word in line.split():
+            try:
+                value = float(word)
+            except ValueError:
+                value = math.nan
+            if not math.isfinite(value):
+                problems.append(Problem(file, number, None, key, f"not a finite number: {word!r}"))
+            numbers.append(value)
+        if (size > 0 and len(numbers) != size) or (
+            size < 0 and (not numbers or len(numbers) % -size)
+        ):
+            expected = f"{size}" if size > 0 else f"a multiple of {-size}"
+            problems.append(
+                Problem(file, number, None, key, f"expected {expected} values, got {len(numbers)}")
+            )
+        groups.append(numbers)
+        lines.append(number)
+    if problems:
+        raise InputError(problems)
+    if len(groups) < len(CFG_GROUPS):
+        missing = ", ".join(key for key, _ in CFG_GROUPS[len(groups) :])
+        raise InputError.at(
+            file, f"expected {len(CFG_GROUPS)} value lines, got {len(groups)} (missing: {missing})"
+        )
 
     def pairs(values: list[float]) -> tuple[Range, ...]:
-        if len(values) % 2:
-            raise ValueError(f"expected (low, high) pairs, got {values}")
         return tuple((values[k], values[k + 1]) for k in range(0, len(values), 2))
 
-    lo_deg, hi_deg = int(groups[5][0]), int(groups[5][1])
-    degrees = tuple(range(lo_deg, hi_deg + 1))
-    modes = pairs(groups[1])
-    return GeneratorParameters(
-        robots=int(groups[0][0]),
-        mode_power=modes,
-        mode_min_idle=pairs(groups[2]),
-        movement_min=(groups[3][0], groups[3][1]),
-        movement_prolongation=(groups[3][2], groups[3][3]),
-        energy_coefficients=pairs(groups[4]),
-        degrees=degrees,
-        static_min=(groups[6][0], groups[6][1]),
-        static_prolongation=(groups[6][2], groups[6][3]),
-        points=(groups[7][0], groups[7][1]),
-        sequences=(groups[8][0], groups[8][1]),
-        sequence_length=(groups[9][0], groups[9][1]),
-        collisions=(groups[13][0], groups[13][1]),
-        dilatation=(groups[14][0], groups[14][1]),
-        idle_modes=(0, len(modes) - 1),
-    )
+    g = dict(zip((key for key, _ in CFG_GROUPS), groups, strict=True))
+    degree_range = (g["degrees"][0], g["degrees"][1])
+    degree_problem = _count_problem(degree_range, -MAX_DEGREE, MAX_DEGREE)
+    if degree_problem is not None:
+        raise InputError([Problem(file, lines[5], None, "degrees", degree_problem)])
+    modes = pairs(g["mode_power"])
+    values: dict[str, Any] = {
+        "robots": g["robots"][0],
+        "mode_power": modes,
+        "mode_min_idle": pairs(g["mode_min_idle"]),
+        "movement_min": (g["movement"][0], g["movement"][1]),
+        "movement_prolongation": (g["movement"][2], g["movement"][3]),
+        "energy_coefficients": pairs(g["energy_coefficients"]),
+        "degrees": tuple(range(int(degree_range[0]), int(degree_range[1]) + 1)),
+        "static_min": (g["static"][0], g["static"][1]),
+        "static_prolongation": (g["static"][2], g["static"][3]),
+        "points": (g["points"][0], g["points"][1]),
+        "sequences": (g["sequences"][0], g["sequences"][1]),
+        "sequence_length": (g["sequence_length"][0], g["sequence_length"][1]),
+        "collisions": (g["collisions"][0], g["collisions"][1]),
+        "dilatation": (g["dilatation"][0], g["dilatation"][1]),
+        "idle_modes": (0, len(modes) - 1),
+    }
+    if robots is not None:
+        values["robots"] = robots
+    elif values["robots"] == int(values["robots"]):
+        values["robots"] = int(values["robots"])
+    line_of = {key: line for (key, _), line in zip(CFG_GROUPS, lines, strict=True)}
+    try:
+        return GeneratorParameters(**values)
+    except ParameterError as exc:
+        raise InputError(
+            [
+                Problem(
+                    file,
+                    line_of[_CFG_GROUP_OF[name]],
+                    None,
+                    _CFG_GROUP_OF[name],
+                    message if name == _CFG_GROUP_OF[name] else f"{name} {message}",
+                )
+                for name, message in exc.problems
+            ]
+        ) from None
+
+
+def load_cfg(path: str | Path, robots: int | None = None) -> GeneratorParameters:
+    """Parameters from a generator ``.cfg`` file, read within the input limit.
+
+    Raises
+    ------
+    InputError
+        If the file cannot be read, is over the input limit, or is not a valid
+        configuration (:func:`parse_cfg`, which ``robots`` is passed to).
+    """
+    return parse_cfg(read_text(path), str(path), robots)
 
 
 def _uniform(rng: random.Random, r: Range) -> float:
@@ -161,6 +389,11 @@ def _uniform(rng: random.Random, r: Range) -> float:
 
 def _integer(rng: random.Random, r: Range) -> int:
     return rng.randint(int(r[0]), int(r[1]))
+
+
+def default_name(params: GeneratorParameters, seed: int) -> str:
+    """The name :func:`generate_cell` gives a cell by default: ``generated-R<robots>-<seed>``."""
+    return f"generated-R{params.robots}-{seed}"
 
 
 def generate_cell(
@@ -175,12 +408,17 @@ def generate_cell(
     seed
         Seed of the one random generator used.
     name
-        Cell name (default ``generated-R<robots>-<seed>``).
+        Cell name (default ``generated-R<robots>-<seed>``, :func:`default_name`).
     solver
         MILP backend for the default choice's shortest cycle (sets the cycle time).
+
+    Raises
+    ------
+    NoScheduleError
+        If the default choice has no collision-free schedule at any cycle time.
     """
     rng = random.Random(seed)
-    name = name or f"generated-R{params.robots}-{seed}"
+    name = name or default_name(params, seed)
     robots: list[dict[str, Any]] = []
     tables: list[tuple[str, str]] = []  # (put vertex of robot r, take vertex of robot r+1)
     extra_modes = [
@@ -268,6 +506,7 @@ def generate_cell(
         robots.append({"name": rname, "vertices": vertices, "idle_modes": idle_modes})
         if r > 0:
             tables.append((f"R{r}-put", take))
+    _lift_short_robots(robots)
     links: list[dict[str, Any]] = []
     compatible: list[dict[str, Any]] = []
     for put, take in tables:
@@ -295,7 +534,7 @@ def generate_cell(
     }
     cell = Cell.model_validate(data)
     fixed = _default_choice_graph(data)
-    fastest = _shortest_cycle(fixed, solver, data["name"])
+    fastest = _shortest_cycle(fixed, solver, data["name"], seed)
     cycle = _feasible_cycle(fixed, fastest, _uniform(rng, params.dilatation), solver)
     return cell.model_copy(update={"cycle_time": cycle})
 
@@ -375,12 +614,51 @@ def _default_choice_graph(data: dict[str, Any]) -> CellGraph:
     return build_graph(fixed)
 
 
-def _shortest_cycle(graph: CellGraph, solver: str, name: str) -> float:
-    """Shortest collision-free cycle (s) of a graph with every zone, by the time MILP."""
+def _shortest_cycle(graph: CellGraph, solver: str, name: str, seed: int) -> float:
+    """Shortest collision-free cycle (s) of a graph with every zone, by the time MILP.
+
+    Raises
+    ------
+    NoScheduleError
+        If the graph has no collision-free schedule at any cycle time.
+    """
     outcome = optimise_time(graph, graph.collision_zones, solver=solver, options=_EXACT)
     if outcome.cycle_time is None or not outcome.status.has_solution:
-        raise RuntimeError(f"the default choice of {name!r} has no schedule")
+        raise NoScheduleError(
+            f"seed {seed}: the default choice of {name!r} (each robot in its default order "
+            "at its first positions) has no collision-free schedule at any cycle time, so it "
+            "has no cycle time to dilate: no cell generated"
+        )
     return float(outcome.cycle_time)
+
+
+def _default_cycle_range(robot: dict[str, Any]) -> tuple[float, float]:
+    """The shortest and longest cycle, s, of a robot's default choice on its own: the sums
+    of its shortest movements and post-waits, and of its longest movements and stay limits
+    (infinite if a vertex has none)."""
+    names = [v["name"] for v in robot["vertices"]]
+    shortest = longest = 0.0
+    for k, v in enumerate(robot["vertices"]):
+        movement = next(
+            p["movement"]
+            for p in v["paths"]
+            if p["from"] == names[k - 1] and p["from_position"] == "p1" and p["to_position"] == "p1"
+        )
+        shortest += movement["min"] + v["post_wait"]
+        stay = v["max_stay"]
+        longest += movement["max"] + (math.inf if stay is None else stay)
+    return shortest, longest
+
+
+def _lift_short_robots(robots: list[dict[str, Any]]) -> None:
+    """Lift the home stay limit of every robot whose default choice cannot last as long as
+    another robot's shortest cycle (module docstring): without it the line has no common
+    cycle time.  Draws no random numbers, so the rest of the cell is as before."""
+    ranges = [_default_cycle_range(robot) for robot in robots]
+    longest_shortest = max(shortest for shortest, _ in ranges)
+    for robot, (_, longest) in zip(robots, ranges, strict=True):
+        if longest < longest_shortest:
+            robot["vertices"][-1]["max_stay"] = None
 
 
 def _feasible_cycle(graph: CellGraph, fastest: float, dilatation: float, solver: str) -> float:
