@@ -581,8 +581,9 @@ SPECS: dict[tuple[str, str], Run | Skip] = {
         "shared Bukata data and runs only where it exists",
         slow=True,
     ),
-    ("docs/bukata-format.md", "robocell import bukata FILE.xml [--out DIR]"): Run(
+    ("docs/bukata-format.md", "robocell import bukata FILE.xml [--out DIR] [--force]"): Run(
         script="cp ../fixture.xml FILE.xml\nrobocell import bukata FILE.xml --out DIR\n"
+        "robocell import bukata FILE.xml --out DIR --force\n"
         "robocell validate DIR/*.yaml",
         why="a synopsis: FILE.xml is the test fixture tests/fixtures/bukata/minimal.xml",
         setup=lambda tmp: shutil.copy(
