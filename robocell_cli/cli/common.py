@@ -92,7 +92,8 @@ def check_outputs(
     are not writable, an output that is one of the command's ``inputs`` (it would replace
     it), and two options naming one file.
 
-    ``options`` are ``(option name, path or None)`` pairs, e.g. ``("--out", out)``.
+    ``options`` are ``(option name, path or None)`` pairs, e.g. ``("--out", out)``;
+    ``inputs`` are the command's input files, which no output may be (``io.same_file``).
     """
     from robocell_cli.io import check_not_an_input, check_output_path, same_file
 

@@ -50,7 +50,7 @@ def pareto(
     check_relax(relax)
     from robocell_cli import api
     from robocell_cli.cell.load import load_cell
-    from robocell_cli.io import write_atomic
+    from robocell_cli.io import is_stdout, write_atomic
     from robocell_cli.studies.experiment import pareto as sweep
 
     plot_option_check(plot)
@@ -83,6 +83,8 @@ def pareto(
             ),
             plot,
         )
+    if is_stdout(out):  # stdout holds the JSON document alone
+        return
     if as_json:
         echo_json(text)
         return

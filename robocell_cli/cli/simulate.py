@@ -21,7 +21,7 @@ from robocell_cli.cli.common import (
     plot_option_check,
     stdout,
 )
-from robocell_cli.io import write_atomic
+from robocell_cli.io import is_stdout, write_atomic
 
 
 @handles_errors
@@ -102,6 +102,8 @@ def simulate(
         plots.save(plots.gantt(build_graph(model), run.schedule, outcome.collisions), plot)
     if out is not None:
         write_atomic(out, text + "\n")
+    if is_stdout(out):  # stdout holds the JSON document alone
+        return
     if as_json:
         echo_json(text)
         return

@@ -190,7 +190,7 @@ def test_an_output_that_is_an_input_is_refused(option: str, tmp_path: Path) -> N
         (line,) = result.stderr.splitlines()
         assert line == (
             f"error: {option} {given!r} is the input file {str(cell)!r}; writing it would "
-            "replace the input: give another file name"
+            "destroy the input (choose another file)"
         )
     assert cell.read_text() == text
 
