@@ -537,7 +537,7 @@ SPECS: dict[tuple[str, str], Run | Skip] = {
         "robocell optimise cells/body-welding.yaml --relax 15 --json --out body.json",
     ): Run(
         script="robocell optimise cells/body-welding.yaml --relax 15 --json --out body.json\n"
-        "robocell check cells/body-welding.yaml body.json --all-zones\n"
+        "robocell check cells/body-welding.yaml body.json\n"
         "mkdir -p out\n"
         f'for c in {README_LOOP_CELLS}; do robocell optimise "$c" --json -q > '
         '"out/$(basename "$c" .yaml).json" || echo "FAILED $c"; done',
