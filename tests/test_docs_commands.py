@@ -339,6 +339,14 @@ def verify_batch(tmp_path: Path, done: subprocess.CompletedProcess[str], block: 
     assert len((work / "results.csv").read_text().splitlines()) == len(rows) + 1
 
 
+def _wrote(tmp_path: Path, stem: str, count: int) -> None:
+    """The block wrote ``count`` PNG files named ``STEM.png``, ``STEM.*.png`` (non-empty)."""
+    docs = tmp_path / "repo" / Path(stem).parent
+    name = Path(stem).name
+    written = sorted(p.name for p in docs.glob(f"{name}*.png") if p.stat().st_size > 0)
+    assert len(written) == count, written
+
+
 def verify_baseline(tmp_path: Path, done: subprocess.CompletedProcess[str], block: Block) -> None:
     assert done.stdout.count("\n") > 0  # the first batch's table
     assert "regression" not in done.stdout + done.stderr
@@ -523,6 +531,24 @@ WHY_REPLAY = (
 )
 
 SPECS: dict[tuple[str, str], Run | Skip] = {
+    (
+        "docs/plots.md",
+        "robocell optimise cells/figure-2-1.yaml --plot docs/plots-figure-2-1.png",
+    ): Run(verify=lambda tmp, done, block: _wrote(tmp, "docs/plots-figure-2-1", 3)),
+    (
+        "docs/plots.md",
+        "robocell pareto cells/figure-2-1.yaml --steps 6 --relax 40 "
+        "--plot docs/plots-figure-2-1.pareto.png",
+    ): Run(verify=lambda tmp, done, block: _wrote(tmp, "docs/plots-figure-2-1.pareto", 1)),
+    (
+        "docs/plots.md",
+        "robocell simulate cells/body-welding.yaml --plot docs/plots-body-welding-collisions.png",
+    ): Run(verify=lambda tmp, done, block: _wrote(tmp, "docs/plots-body-welding-collisions", 1)),
+    ("docs/plots.md", "robocell generate --robots 12 --seed 3 --out gen"): Skip(
+        why="a 40-s anytime solve of a 12-robot cell whose time limit binds (the picture "
+        "differs from run to run) and six pages of profiles: tests/output/test_plots.py "
+        "checks pages, labels and the power total on smaller cells"
+    ),
     (
         "README.md",
         "python3 -m venv .venv && . .venv/bin/activate && pip install -e '.[dev]' "

@@ -17,6 +17,10 @@ from robocell_cli.output.plots.style import BLACK, ROBOT_COLOURS, style, tag
 from robocell_cli.schedule import Schedule
 from robocell_cli.schedule.energy import FloatArray, power_curve
 
+_HATCHES = ("", "///", "...", "xxx")
+"""Hatches of the robots' areas: none for the first len(ROBOT_COLOURS) robots, then one per
+round of the palette."""
+
 
 def power(graph: CellGraph, schedule: Schedule, energies: Mapping[int, VertexEnergy]) -> Figure:
     """The cell's power over one cycle (W), stacked per robot, with the cell's total.
@@ -62,14 +66,20 @@ def power(graph: CellGraph, schedule: Schedule, energies: Mapping[int, VertexEne
         labels: list[str] = []
         for k, (name, values) in enumerate(curve.robots.items()):
             upper = lower + values
+            colour = ROBOT_COLOURS[k % len(ROBOT_COLOURS)]
             area = ax.fill_between(
                 x,
                 extended(lower),
                 extended(upper),
                 step="post",
-                facecolor=ROBOT_COLOURS[k % len(ROBOT_COLOURS)],
+                facecolor=colour,
+                # an edge of the face's colour draws intervals narrower than a pixel too,
+                # which the total's line always shows (else it seems to spike above them)
+                edgecolor=colour,
+                linewidth=0.4,
+                # past the palette's colours a hatch tells robots of one colour apart
+                hatch=_HATCHES[(k // len(ROBOT_COLOURS)) % len(_HATCHES)],
                 alpha=0.75,
-                linewidth=0.0,
                 label=tag("power", name),
             )
             handles.append(area)

@@ -225,7 +225,10 @@ def _profile_panel(
     ax.set_ylim(*ylim)
     via = f" via {path.label}" if path is not None else ""
     more = f", +{len(others)} path{'s' if len(others) != 1 else ''}" if others else ""
-    ax.set_title(f"{ve.name}{via} ({len(cuts)} cuts{more})", fontsize=9)
+    title = f"{ve.name}{via} ({len(cuts)} cuts{more})"
+    if len(title) > 34:  # two lines rather than a title wider than its panel
+        title = f"{ve.name}\n{via.strip()} ({len(cuts)} cuts{more})".replace("\n (", "\n(")
+    ax.set_title(title, fontsize=9 if "\n" not in title else 8)
     ax.set_xlabel("duration (s)")
     ax.set_ylabel("energy (J)")
     ax.tick_params(labelsize=7)
