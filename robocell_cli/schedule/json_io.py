@@ -92,6 +92,7 @@ class _Document(_Strict):
     collisions: list[dict[str, Any]] = []
     check: _Check | None = None
     shortest_feasible_cycle_time: _Number | None = None
+    shortest_cycle_proven: bool | None = None
     notes: list[str] = []
     conflicting_constraints: list[str] = []
     cycle_time_basis: _CycleBasis | None = None

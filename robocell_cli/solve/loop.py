@@ -339,7 +339,11 @@ def run_loop(
         timed = phase("time", None, resolutions, [], max_iterations)
         if timed.stop_reason == StopReason.COLLISION_FREE:
             shortest = timed.cycle_time
-            looped = replace(looped, shortest_cycle=shortest)
+            looped = replace(
+                looped,
+                shortest_cycle=shortest,
+                shortest_cycle_proven=timed.status == SolveStatus.OPTIMAL,
+            )
             given = cycle / (1.0 + margin)
             if (
                 shortest is not None

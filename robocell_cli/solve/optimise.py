@@ -242,7 +242,8 @@ def optimise_energy(
     (default: the cell's measured profiles).
 
     When the cycle time is infeasible, :attr:`Result.shortest_cycle` carries the shortest
-    feasible one (from the time MILP with the same resolutions).
+    cycle time the time MILP with the same resolutions found, and
+    :attr:`Result.shortest_cycle_proven` whether it proved it the shortest.
 
     Raises
     ------
@@ -275,7 +276,11 @@ def optimise_energy(
     if result.status == SolveStatus.INFEASIBLE:
         fastest = optimise_time(graph, resolutions, solver, options, energy=energy)
         if fastest.cycle_time is not None and fastest.status.has_solution:
-            outcome = replace(outcome, shortest_cycle=fastest.cycle_time)
+            outcome = replace(
+                outcome,
+                shortest_cycle=fastest.cycle_time,
+                shortest_cycle_proven=fastest.status == SolveStatus.OPTIMAL,
+            )
     return outcome
 
 

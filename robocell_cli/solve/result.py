@@ -111,7 +111,11 @@ class Result:
     check
         The independent checker's report on the schedule (with the same energy model).
     shortest_cycle
-        For an infeasible cycle time: the shortest feasible one, s.
+        For an infeasible cycle time: the shortest cycle time at which a schedule was
+        found, s.
+    shortest_cycle_proven
+        Whether :attr:`shortest_cycle` is proven the shortest (the time MILP solved to
+        optimality) or only the best found within the limits.
     resolutions
         Collision resolutions (cuts) known at the end.
     notes
@@ -143,6 +147,7 @@ class Result:
     energy_model: EnergyModel | None = None
     check: CheckReport | None = None
     shortest_cycle: float | None = None
+    shortest_cycle_proven: bool = False
     resolutions: tuple[Resolution, ...] = ()
     notes: tuple[str, ...] = ()
     cycle_basis: str | None = None
@@ -177,8 +182,13 @@ class Result:
             msg = "no schedule exists"
             if self.cycle_time is not None and self.objective == "energy":
                 msg += f" at cycle time {self.cycle_time:.6g} s"
-            if self.shortest_cycle is not None:
+            if self.shortest_cycle is not None and self.shortest_cycle_proven:
                 msg += f"; the shortest feasible cycle time is {self.shortest_cycle:.6g} s"
+            elif self.shortest_cycle is not None:
+                msg += (
+                    f"; a schedule exists at {self.shortest_cycle:.6g} s, the shortest cycle "
+                    "time found within the limits (not proven the shortest)"
+                )
             if self.conflicts:
                 msg += "; these constraints conflict: " + "; ".join(self.conflicts)
             return [msg]
@@ -229,6 +239,7 @@ class Result:
             }
         if self.shortest_cycle is not None:
             doc["shortest_feasible_cycle_time"] = self.shortest_cycle
+            doc["shortest_cycle_proven"] = self.shortest_cycle_proven
         if self.notes:
             doc["notes"] = list(self.notes)
         if self.conflicts:
