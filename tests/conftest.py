@@ -15,6 +15,8 @@ ROOT = Path(__file__).resolve().parent.parent
 CELLS = ROOT / "cells"
 FIXTURES = Path(__file__).resolve().parent / "fixtures"
 SHARED_DATA = ROOT.parent / "shared" / "data"
+"""The public datasets (Bukata et al.'s Škoda cell and generator instances, GPL), kept beside
+the repository rather than in it: ``../shared/data``."""
 
 ALL_EXAMPLE_CELLS = sorted(CELLS.glob("*.yaml"))
 EXAMPLE_CELLS = [p for p in ALL_EXAMPLE_CELLS if not p.stem.startswith("physics-")]
@@ -34,6 +36,25 @@ settings.register_profile(
 settings.load_profile("robocell")
 """Hypothesis runs derandomised (the same examples every run) and without deadlines (solve
 times vary with the machine's load); each test keeps its example count modest."""
+
+
+def shared_data_skip_reason(relative: str) -> str:
+    """Why a test that reads ``../shared/data/RELATIVE`` is skipped: where the data is
+    expected."""
+    return (
+        f"needs ../shared/data/{relative} ({SHARED_DATA / relative}): the public datasets "
+        "beside the repository"
+    )
+
+
+def requires_shared_data(*relative: str) -> pytest.MarkDecorator:
+    """Skip a test unless every ``../shared/data/RELATIVE`` file or directory exists, saying
+    where it is expected (``@requires_shared_data("bukata/SkodaRoboticCell-MotorsOnly.xml")``).
+    """
+    missing = [r for r in relative if not (SHARED_DATA / r).exists()]
+    return pytest.mark.skipif(
+        bool(missing), reason=shared_data_skip_reason(missing[0] if missing else relative[0])
+    )
 
 
 def example(name: str) -> Path:

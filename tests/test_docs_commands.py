@@ -39,7 +39,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.conftest import ROOT, SHARED_DATA
+from tests.conftest import ROOT, SHARED_DATA, shared_data_skip_reason
 
 DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 COPIED = ("cells", "examples", "benchmarks")
@@ -708,8 +708,8 @@ def _params() -> list[object]:
 def test_doc_command(key: tuple[str, str], tmp_path: Path) -> None:
     spec = SPECS[key]
     assert isinstance(spec, Run)
-    if spec.needs_shared and not SHARED_DATA.exists():
-        pytest.skip(f"needs {SHARED_DATA}")
+    if spec.needs_shared and not (SHARED_DATA / "bukata").exists():
+        pytest.skip(shared_data_skip_reason("bukata"))
     block = next(b for b in all_blocks() if b.key == key)
     done = run_block(block, spec, tmp_path)
     assert done.returncode == spec.code, done.stdout[-3000:] + done.stderr[-3000:]

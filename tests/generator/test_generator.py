@@ -12,8 +12,9 @@ from robocell_cli.generator import GeneratorParameters, generate_cell, parse_cfg
 from robocell_cli.milp.backends import SolveOptions
 from robocell_cli.milp.result import SolveStatus
 from robocell_cli.solve.optimise import optimise_energy
+from tests.conftest import SHARED_DATA, requires_shared_data
 
-SHARED = Path(__file__).resolve().parents[2].parent / "shared" / "data" / "bukata" / "generator"
+SHARED = SHARED_DATA / "bukata" / "generator"
 TINY = GeneratorParameters(
     robots=2,
     points=(1, 2),
@@ -70,7 +71,7 @@ def test_robot_count_is_checked() -> None:
         small(13)
 
 
-@pytest.mark.skipif(not (SHARED / "small_cells.cfg").is_file(), reason="../shared/data absent")
+@requires_shared_data("bukata/generator/small_cells.cfg")
 def test_parse_the_public_cfg() -> None:
     params = parse_cfg((SHARED / "small_cells.cfg").read_text())
     assert params.robots == 5

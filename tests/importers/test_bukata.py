@@ -21,15 +21,13 @@ from robocell_cli.importers.bukata import cells_from_xml, parse_xml, safe_name
 from robocell_cli.io import write_atomic
 from robocell_cli.milp.result import SolveStatus
 from robocell_cli.solve.optimise import optimise_energy
+from tests.conftest import SHARED_DATA, requires_shared_data
 
 FIXTURES = Path(__file__).resolve().parents[1] / "fixtures" / "bukata"
-DATA = Path(__file__).resolve().parents[2].parent / "shared" / "data" / "bukata"
+DATA = SHARED_DATA / "bukata"
 SKODA = ["SkodaRoboticCell-MotorsOnly", "SkodaRoboticCell-PowerSavingModes"]
 
-needs_data = pytest.mark.skipif(
-    not all((DATA / f"{name}.xml").is_file() for name in SKODA),
-    reason="the Škoda datasets are not in ../shared/data/bukata",
-)
+needs_data = requires_shared_data(*(f"bukata/{name}.xml" for name in SKODA))
 
 
 def minimal_text() -> str:
@@ -583,10 +581,7 @@ def test_cli_out_must_be_a_directory(tmp_path: Path) -> None:
 # -- the public generated instances with alternatives (GPL, read from ../shared) ---------
 
 GENERATED = DATA / "generator"
-needs_generated = pytest.mark.skipif(
-    not (GENERATED / "cells_40act.xml").is_file(),
-    reason="the generated datasets are not in ../shared/data/bukata/generator",
-)
+needs_generated = requires_shared_data("bukata/generator/cells_40act.xml")
 
 
 @needs_generated
