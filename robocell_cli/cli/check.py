@@ -62,6 +62,7 @@ def check(
     from robocell_cli.cell.load import load_cell
     from robocell_cli.errors import InputError
     from robocell_cli.io import read_json
+    from robocell_cli.output.tables import number
     from robocell_cli.schedule import load_schedule
     from robocell_cli.solve.checker import (
         FIGURE_ATOL_J,
@@ -110,7 +111,7 @@ def check(
         for v in report.violations:
             stdout.print(f"violated: {v}", markup=False)
         if report.ok:
-            energy = f"; energy {report.energy:,.1f} J" if report.energy is not None else ""
+            energy = f"; energy {number(report.energy, 1)} J" if report.energy is not None else ""
             stdout.print(
                 f"{schedule}: feasible for {model.name!r} "
                 f"({plural(report.checked_resolutions, 'collision resolution')} and "

@@ -36,12 +36,12 @@ OUT_DIR_FILES = ("experiment.json", *(_table_file(k) for k in TABLE_KEYS), "tabl
 """The files ``--out-dir`` writes (all of them, or none)."""
 
 
-def _csv(rows: list[dict[str, Any]]) -> str:
+def _csv(columns: tuple[str, ...], rows: list[dict[str, Any]]) -> str:
+    """A table as CSV: the header always, then one line per row."""
     buffer = io.StringIO()
-    if rows:
-        writer = csv.DictWriter(buffer, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
+    writer = csv.DictWriter(buffer, fieldnames=columns)
+    writer.writeheader()
+    writer.writerows(rows)
     return buffer.getvalue()
 
 
@@ -105,7 +105,12 @@ def experiment(
     from robocell_cli import api
     from robocell_cli.cell.load import load_cell
     from robocell_cli.io import check_output_files, write_files
-    from robocell_cli.studies.experiment import markdown_tables, run_experiment, tables
+    from robocell_cli.studies.experiment import (
+        TABLE_COLUMNS,
+        markdown_tables,
+        run_experiment,
+        tables,
+    )
 
     plot_option_check(plot)
     check_outputs(("--plot", plot), inputs=tuple(cells))
@@ -152,7 +157,7 @@ def experiment(
         files = {"experiment.json": json.dumps(docs, indent=2) + "\n"}
         for key in TABLE_KEYS:
             rows = [row for r in results for row in tables(r)[key]]
-            files[_table_file(key)] = _csv(rows)
+            files[_table_file(key)] = _csv(TABLE_COLUMNS[key], rows)
         files["tables.md"] = markdown_tables(results)
         # all or nothing; existing files replaced, a symbolic link itself (never followed)
         write_files(out_dir, files, replace=True, inputs=cells, what="--out-dir")

@@ -107,18 +107,22 @@ def simulate(
     if as_json:
         echo_json(text)
         return
+    from robocell_cli.output.tables import number
+
     energy = (
         "unknown (simulator cannot measure)"
         if outcome.energy is None
-        else (f"{outcome.energy:,.1f} J")
+        else f"{number(outcome.energy, 1)} J"
     )
     stdout.print(
-        f"{model.name} in {run.simulator}: cycle time {outcome.cycle_time:.3f} s, "
+        f"{model.name} in {run.simulator}: cycle time "
+        f"{number(outcome.cycle_time, 3, grouping=False)} s, "
         f"energy {energy}, {len(outcome.collisions)} collision(s)",
         markup=False,
     )
     for c in outcome.collisions:
         stdout.print(
-            f"  collision {c.pair_label()} during [{c.start:.3f}, {c.end:.3f}] s",
+            f"  collision {c.pair_label()} during "
+            f"[{number(c.start, 3, grouping=False)}, {number(c.end, 3, grouping=False)}] s",
             markup=False,
         )

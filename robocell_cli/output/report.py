@@ -171,7 +171,7 @@ def schedule_table(schedule: Schedule) -> Table:
             number(robot.energy, 1),
         ]
         rows.append(total_row + [""] * extra)
-    title = f"{schedule.cell}: cycle time {schedule.cycle_time:.3f} s"
+    title = f"{schedule.cell}: cycle time {number(schedule.cycle_time, 3, grouping=False)} s"
     columns = _SCHEDULE_COLUMNS + (_CHOICE_COLUMNS if choices else ())
     return rich_table(title, columns, rows)
 
@@ -183,17 +183,20 @@ def print_result(console: Console, result: Result) -> None:
     r = result.solve
     lines = [
         f"objective: {result.objective}    status: {result.status.value}    "
-        f"solver: {r.solver} ({r.solve_seconds:.3f} s, gap {number(_num(r.gap), 6)})",
+        f"solver: {r.solver} ({number(r.solve_seconds, 3, grouping=False)} s, "
+        f"gap {number(_num(r.gap), 6)})",
     ]
     if result.cycle_time is not None:
         basis = f" ({result.cycle_basis})" if result.cycle_basis is not None else ""
-        lines.append(f"cycle time: {result.cycle_time:.3f} s{basis}")
+        lines.append(f"cycle time: {number(result.cycle_time, 3, grouping=False)} s{basis}")
     for why in result.cycle_rederived:
         lines.append(f"cycle time re-derived: {why}")
     if result.energy.milp is not None:
-        lines.append(f"energy (MILP): {result.energy.milp:,.1f} J")
+        lines.append(f"energy (MILP): {number(result.energy.milp, 1)} J")
     if result.energy.evaluated is not None:
-        lines.append(f"energy (profiles at chosen durations): {result.energy.evaluated:,.1f} J")
+        lines.append(
+            f"energy (profiles at chosen durations): {number(result.energy.evaluated, 1)} J"
+        )
     if result.check is not None:
         lines.append(
             "independent check: "

@@ -22,9 +22,16 @@ MISSING = "-"
 
 def number(x: object, digits: int = 2, grouping: bool = True) -> str:
     """A number with ``digits`` decimals (and thousands separators unless ``grouping`` is
-    false); :data:`MISSING` for ``None`` and anything that is not a number."""
+    false); :data:`MISSING` for ``None`` and anything that is not a number.
+
+    A value that rounds to zero is shown as ``0.00``, never ``-0.00`` (the sign of a
+    difference too small to show says nothing).
+    """
     if isinstance(x, int | float) and not isinstance(x, bool):
-        return f"{x:,.{digits}f}" if grouping else f"{x:.{digits}f}"
+        shown = f"{x:,.{digits}f}" if grouping else f"{x:.{digits}f}"
+        if shown.startswith("-") and not shown.strip("-0.,"):
+            return shown[1:]
+        return shown
     return MISSING
 
 

@@ -240,26 +240,49 @@ def _solver_first_baseline(
     )
 
 
-def tables(result: ExperimentResult) -> dict[str, list[dict[str, Any]]]:
-    """Rows shaped like the thesis's Tables 5.1-5.4 (energies in kJ, shares in %)."""
+TABLE_COLUMNS: dict[str, tuple[str, ...]] = {
+    "5.1": (
+        "cell",
+        "cycle_time_s",
+        "full_speed_kJ",
+        "T_kJ",
+        "T+E1_kJ",
+        "T+E2_kJ",
+        "decrease_E1_pct",
+        "decrease_E2_pct",
+    ),
+    "5.2": ("cell", "cycle_time_s", "milp_kJ", "simulated_kJ", "difference_pct"),
+    "5.3": ("cell", "cycle_time_s", "milp_kJ", "simulated_kJ", "difference_pct"),
+    "5.4": ("cell", "type", "relaxation_pct", "energy_J", "decrease_pct"),
+}
+"""The columns of each of the thesis's Tables 5.1-5.4 (a table without rows still has them)."""
 
-    def kj(label: str) -> float | None:
-        e = result.energy(label)
-        return None if e is None else e / 1000.0
+
+def _row(table: str, *values: Any) -> dict[str, Any]:
+    return dict(zip(TABLE_COLUMNS[table], values, strict=True))
+
+
+def tables(result: ExperimentResult) -> dict[str, list[dict[str, Any]]]:
+    """Rows shaped like the thesis's Tables 5.1-5.4 (energies in kJ, shares in %), keyed by
+    :data:`TABLE_COLUMNS`."""
+
+    def kj(energy: float | None) -> float | None:
+        return None if energy is None else energy / 1000.0
 
     t = result.runs.get("T")
     omega = t.cycle_time if t else None
     table_1 = [
-        {
-            "cell": result.cell,
-            "cycle_time_s": omega,
-            "full_speed_kJ": kj("full_speed"),
-            "T_kJ": kj("T"),
-            "T+E1_kJ": kj("E1"),
-            "T+E2_kJ": kj("E2"),
-            "decrease_E1_pct": result.decrease_pct("E1", "T"),
-            "decrease_E2_pct": result.decrease_pct("E2", "T"),
-        }
+        _row(
+            "5.1",
+            result.cell,
+            omega,
+            kj(result.energy("full_speed")),
+            kj(result.energy("T")),
+            kj(result.energy("E1")),
+            kj(result.energy("E2")),
+            result.decrease_pct("E1", "T"),
+            result.decrease_pct("E2", "T"),
+        )
     ]
     quality: dict[str, list[dict[str, Any]]] = {"5.2": [], "5.3": []}
     for table, labels in (("5.2", ("E1", "E1_relaxed")), ("5.3", ("E2", "E2_relaxed"))):
@@ -268,15 +291,14 @@ def tables(result: ExperimentResult) -> dict[str, list[dict[str, Any]]]:
             if run is None:
                 continue
             quality[table].append(
-                {
-                    "cell": result.cell,
-                    "cycle_time_s": run.cycle_time,
-                    "milp_kJ": None if run.milp_energy is None else run.milp_energy / 1000,
-                    "simulated_kJ": None
-                    if run.simulated_energy is None
-                    else run.simulated_energy / 1000,
-                    "difference_pct": run.difference_pct,
-                }
+                _row(
+                    table,
+                    result.cell,
+                    run.cycle_time,
+                    kj(run.milp_energy),
+                    kj(run.simulated_energy),
+                    run.difference_pct,
+                )
             )
     table_4 = []
     for kind, label, ref in (("controller", "E1_relaxed", "E1"), ("estimator", "E2_relaxed", "E2")):
@@ -284,13 +306,14 @@ def tables(result: ExperimentResult) -> dict[str, list[dict[str, Any]]]:
         if run is None:
             continue
         table_4.append(
-            {
-                "cell": result.cell,
-                "type": kind,
-                "relaxation_pct": result.relax_pct,
-                "energy_J": run.simulated_energy,
-                "decrease_pct": result.decrease_pct(label, ref),
-            }
+            _row(
+                "5.4",
+                result.cell,
+                kind,
+                result.relax_pct,
+                run.simulated_energy,
+                result.decrease_pct(label, ref),
+            )
         )
     return {"5.1": table_1, "5.2": quality["5.2"], "5.3": quality["5.3"], "5.4": table_4}
 

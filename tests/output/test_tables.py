@@ -46,3 +46,16 @@ def test_rich_table_aligns_and_titles() -> None:
     # left-aligned names, right-aligned values: the values end in the same column
     assert body[0].index("a") < body[0].index("1.0")
     assert body[0].rindex("1.0") + 3 == body[1].rindex("22.0") + 4
+
+
+def test_no_negative_zero_is_shown() -> None:
+    """A value that rounds to zero shows no sign; a value that does not keeps it."""
+    assert number(-0.0) == "0.00"
+    assert number(-0.001) == "0.00"
+    assert number(-1e-12, 3, grouping=False) == "0.000"
+    assert number(-0.0004, 0) == "0"
+    assert number(-0.01) == "-0.01"
+    assert number(-1234.5, 1) == "-1,234.5"
+    assert text(-0.0) == "0.00"
+    records = [{"cell": "c", "difference_pct": -0.0001}]
+    assert markdown_records(records).endswith("| c | 0.00 |")
