@@ -112,6 +112,17 @@ error
     Null when the job succeeded (a checked, collision-free schedule); otherwise why not.
 """
 
+CSV_DECIMALS: dict[str, int] = {
+    "cycle_time": 9,
+    "energy_milp": 6,
+    "energy_evaluated": 6,
+    "energy_simulated": 6,
+    "solve_seconds": 6,
+}
+"""Decimals of the figures in the CSV: 1e-9 s, 1e-6 J, 1e-6 s.  Arithmetic noise
+(``13.200000000000001``) is rounded off there, for reading and spreadsheets; the JSON lines
+(and the ``--expect`` comparison) keep every digit."""
+
 _SUCCESS = frozenset({SolveStatus.OPTIMAL.value, SolveStatus.FEASIBLE.value})
 
 
@@ -689,15 +700,26 @@ def to_jsonl(rows: Iterable[Row]) -> str:
     return "".join(json.dumps(row, allow_nan=False) + "\n" for row in rows)
 
 
+def _csv_value(column: str, value: Any) -> Any:
+    """A row's value as the CSV shows it: null empty, figures to :data:`CSV_DECIMALS`."""
+    if value is None:
+        return ""
+    if column in CSV_DECIMALS and isinstance(value, float):
+        # + 0.0: a figure that rounds to zero is 0.0, never -0.0
+        return round(value, CSV_DECIMALS[column]) + 0.0
+    return value
+
+
 def to_csv(rows: Iterable[Row]) -> str:
-    """Rows as CSV with a header (:data:`ROW_FIELDS`; null as an empty field)."""
+    """Rows as CSV with a header (:data:`ROW_FIELDS`; null as an empty field; figures
+    rounded to :data:`CSV_DECIMALS`)."""
     buffer = io.StringIO()
     writer = csv.DictWriter(
         buffer, fieldnames=ROW_FIELDS, extrasaction="ignore", lineterminator="\n"
     )
     writer.writeheader()
     for row in rows:
-        writer.writerow({k: ("" if row.get(k) is None else row.get(k)) for k in ROW_FIELDS})
+        writer.writerow({k: _csv_value(k, row.get(k)) for k in ROW_FIELDS})
     return buffer.getvalue()
 
 

@@ -158,8 +158,33 @@ def test_files_round_trip(sequential: list[Row], tmp_path: Path) -> None:
     assert read_rows(path) == sequential
     table = list(csv.DictReader(io.StringIO(to_csv(sequential))))
     assert tuple(table[0]) == ROW_FIELDS
-    assert float(table[0]["energy_evaluated"]) == sequential[0]["energy_evaluated"]
+    # the CSV rounds to 1e-6 J (CSV_DECIMALS), the JSON lines keep every digit
+    assert float(table[0]["energy_evaluated"]) == pytest.approx(
+        sequential[0]["energy_evaluated"], abs=5e-7
+    )
     assert table[0]["error"] == ""
+
+
+def test_the_csv_rounds_off_arithmetic_noise_and_the_json_lines_do_not() -> None:
+    row: Row = {
+        "cell": "c.yaml",
+        "job": "energy",
+        "status": "optimal",
+        "cycle_time": 12 * 1.1,  # 13.200000000000001 in floating point
+        "energy_evaluated": 54416.675000000003,
+        "energy_simulated": 1234.56789012345,
+        "energy_milp": -1e-12,
+        "solve_seconds": 0.1234567891,
+        "iterations": 3,
+    }
+    (line,) = csv.DictReader(io.StringIO(to_csv([row])))
+    assert line["cycle_time"] == "13.2"
+    assert line["energy_evaluated"] == "54416.675"
+    assert line["energy_simulated"] == "1234.56789"
+    assert line["energy_milp"] == "0.0"  # rounded to zero: no sign
+    assert line["solve_seconds"] == "0.123457"
+    assert line["iterations"] == "3"
+    assert json.loads(to_jsonl([row]))["cycle_time"] == 12 * 1.1 != 13.2
 
 
 def test_read_rows_rejects_bad_files(tmp_path: Path) -> None:
