@@ -12,6 +12,8 @@ says what the command's docstring says.
 from __future__ import annotations
 
 import importlib
+import inspect
+import re
 from dataclasses import dataclass
 from difflib import get_close_matches
 from typing import Annotated, Any
@@ -135,7 +137,7 @@ class LazyGroup(TyperGroup):
         return command
 
     def get_params(self, ctx: _click.Context) -> list[_click.Parameter]:
-        return _plain_flags(super().get_params(ctx))
+        return _plain_flags(super().get_params(ctx), ctx)
 
     def format_help(self, ctx: _click.Context, formatter: _click.HelpFormatter) -> None:
         self._listing = True
@@ -158,24 +160,48 @@ class LazyGroup(TyperGroup):
             raise
 
 
-def _plain_flags(params: list[_click.Parameter]) -> list[_click.Parameter]:
+def _plain_flags(params: list[_click.Parameter], ctx: _click.Context) -> list[_click.Parameter]:
     """``params`` with every flag (``--json``, ``--quiet``, ``--help``, ...) shown in ``--help``
-    without a type.
+    without a type, and every repeatable option with the type of one value.
 
     typer's rich help shows each option's type in the second column, flags included
     (``--json <bool>``), as if they took a value.  A flag whose metavar is empty shows none;
-    the metavar of a flag is used nowhere else (its error hints and usage name the flag).
+    the metavar of a flag is used nowhere else (its error hints and usage name the flag).  A
+    repeatable option takes one value each time it is given: ``--cycle <float>``, not
+    ``<list[float]>`` (its help says it is repeatable).
     """
     for param in params:
-        if isinstance(param, TyperOption) and param.is_flag and param.metavar is None:
+        if not isinstance(param, TyperOption) or param.metavar is not None:
+            continue
+        if param.is_flag:
             param.metavar = ""
+        elif param.multiple:
+            shown = param.display_type(ctx)
+            param.metavar = re.sub(r"^<list\[(.*)\]>$", r"<\1>", shown)
     return params
 
 
+def reflowed(help_text: str | None) -> str | None:
+    """``help_text`` with each paragraph's line breaks joined, so that ``--help`` wraps it at
+    the terminal's width instead of at the docstring's lines (typer keeps the single line
+    breaks of every paragraph after the first).  A paragraph that starts with ``\\b`` (click's
+    "do not rewrap") is kept as written."""
+    if help_text is None:
+        return None
+    paragraphs = inspect.cleandoc(help_text).split("\n\n")
+    return "\n\n".join(
+        p if p.startswith("\b") else " ".join(line.strip() for line in p.splitlines())
+        for p in paragraphs
+    )
+
+
 def _with_plain_flags(command: _click.Command) -> _click.Command:
-    """``command`` and its sub-commands with `_plain_flags` (their ``--help`` option too)."""
+    """``command`` and its sub-commands with `_plain_flags` (their ``--help`` option too) and
+    their help `reflowed`."""
     # get_params makes and keeps the --help option; the default context names it --help
-    _plain_flags(command.get_params(_click.Context(command)))
+    ctx = _click.Context(command)
+    _plain_flags(command.get_params(ctx), ctx)
+    command.help = reflowed(command.help)
     for sub in getattr(command, "commands", {}).values():
         _with_plain_flags(sub)
     return command

@@ -25,6 +25,8 @@ __all__ = [
     "SimulatorChoice",
     "SimulatorName",
     "SolverChoice",
+    "SolverName",
+    "TimeLimit",
 ]
 
 if TYPE_CHECKING:
@@ -40,3 +42,11 @@ SIMULATOR_HELP = (
 )
 
 SimulatorName = Annotated[SimulatorChoice, typer.Option("--simulator", help=SIMULATOR_HELP)]
+
+SolverName = Annotated[SolverChoice, typer.Option("--solver", help="MILP backend.")]
+"""``--solver`` of the commands that optimise (default: ``OptimiseOptions().solver``)."""
+
+TimeLimit = Annotated[
+    float | None, typer.Option("--time-limit", help="Solver time limit per MILP, s.")
+]
+"""``--time-limit`` of the studies (default: ``OptimiseOptions().time_limit``)."""

@@ -26,6 +26,7 @@ __all__ = [
     "EXIT_OK",
     "JsonFlag",
     "SimulatorOptions",
+    "StudyQuiet",
     "UsageError",
     "check_outputs",
     "echo_json",
@@ -47,10 +48,18 @@ SimulatorOptions = Annotated[
     typer.Option(
         "--simulator-option",
         "-S",
+        metavar="KEY=VALUE",
         help="KEY=VALUE option for the simulator (e.g. program=./sim.py); repeatable.",
     ),
 ]
 JsonFlag = Annotated[bool, typer.Option("--json", help="Machine output on stdout.")]
+StudyQuiet = Annotated[
+    bool,
+    typer.Option(
+        "--quiet", "-q", help="No progress on stderr, no tables on stdout (only --json or files)."
+    ),
+]
+"""``-q`` of the studies (experiment, pareto)."""
 
 stdout = LazyConsole(
     highlight=False,

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Annotated
 import typer
 
 from robocell_cli.cli.common import (
+    SimulatorOptions,
     UsageError,
     check_outputs,
     echo_json,
@@ -249,9 +250,7 @@ def evaluate(
     simulator: Annotated[
         str, typer.Option("--simulator", help="Energy-measuring simulator.")
     ] = "physics",
-    simulator_option: Annotated[
-        list[str] | None, typer.Option("--simulator-option", "-S", help="KEY=VALUE.")
-    ] = None,
+    simulator_option: SimulatorOptions = None,
     model: Annotated[
         Path | None, typer.Option("--model", "-m", help="Model JSON (default: the shipped one).")
     ] = None,

@@ -10,10 +10,11 @@ from typing import Annotated, Any
 
 import typer
 
-from robocell_cli.cli.choices import SimulatorName
+from robocell_cli.cli.choices import SimulatorName, SolverName, TimeLimit
 from robocell_cli.cli.common import (
     JsonFlag,
     SimulatorOptions,
+    StudyQuiet,
     UsageError,
     check_outputs,
     echo_json,
@@ -23,6 +24,10 @@ from robocell_cli.cli.common import (
     reported_errors,
     stdout,
 )
+from robocell_cli.solve.options import OptimiseOptions
+
+DEFAULTS = OptimiseOptions()
+"""The defaults of the options the experiment's optimisations take (optimise's)."""
 
 TABLE_KEYS = ("5.1", "5.2", "5.3", "5.4")
 """The thesis's tables, each written as ``table-5-N.csv`` by ``--out-dir``."""
@@ -83,16 +88,9 @@ def experiment(
         Path | None,
         typer.Option("--plot", help="Energy/cycle-time plot of the runs to FILE (.png/.svg)."),
     ] = None,
-    solver: Annotated[
-        str | None, typer.Option("--solver", help="MILP backend (default: optimise's).")
-    ] = None,
-    time_limit: Annotated[
-        float | None, typer.Option("--time-limit", help="Solver time limit per MILP, s.")
-    ] = None,
-    quiet: Annotated[
-        bool,
-        typer.Option("--quiet", "-q", help="No tables on stdout (only --json or --out-dir)."),
-    ] = False,
+    solver: SolverName = DEFAULTS.solver,
+    time_limit: TimeLimit = DEFAULTS.time_limit,
+    quiet: StudyQuiet = False,
 ) -> None:
     """Run the thesis's protocol (baseline, T, T+E1, T+E2, relaxed) and print Tables 5.1-5.4."""
     from robocell_cli.solve.options import check_relax
@@ -117,14 +115,7 @@ def experiment(
     if out_dir is not None:  # before any work: the directory, its files, the inputs
         check_output_files(out_dir, OUT_DIR_FILES, replace=True, inputs=cells, what="--out-dir")
     sim_options = parse_key_values(simulator_option, "--simulator-option")
-    from robocell_cli.solve.options import OptimiseOptions
-
-    chosen: dict[str, Any] = {}
-    if solver is not None:
-        chosen["solver"] = solver
-    if time_limit is not None:
-        chosen["time_limit"] = time_limit
-    options = OptimiseOptions(**chosen)
+    options = OptimiseOptions(solver=solver, time_limit=time_limit)
     results = []
     for path in cells:
         cell = load_cell(path)

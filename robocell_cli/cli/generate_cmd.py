@@ -8,6 +8,7 @@ from typing import Annotated
 
 import typer
 
+from robocell_cli.cli.choices import SolverChoice
 from robocell_cli.cli.common import UsageError, handles_errors, stdout
 from robocell_cli.cli.import_ import ForceFlag, check_cell_files, write_cells
 from robocell_cli.errors import NoScheduleError
@@ -42,7 +43,7 @@ def generate(
     ] = Path("."),
     force: ForceFlag = False,
     solver: Annotated[
-        str, typer.Option("--solver", help="MILP backend that sets the cycle time.")
+        SolverChoice, typer.Option("--solver", help="MILP backend that sets the cycle time.")
     ] = "scip",
 ) -> None:
     """Generate robotic lines with alternatives (docs/cell-format.md, Alternatives).

@@ -43,6 +43,12 @@ def test_simulator_choice_in_other_commands(command: str) -> None:
     assert _choices(_help(command), "--simulator") == ["auto", *available()]
 
 
+@pytest.mark.parametrize("command", ["experiment", "generate"])
+def test_solver_choice_in_other_commands(command: str) -> None:
+    """Every command with --solver lists the backends, as optimise does (issue 27)."""
+    assert _choices(_help(command), "--solver") == backend_names()
+
+
 def test_batch_help_lists_objective_and_solver() -> None:
     text = _help("batch")
     assert _choices(text, "--objective") == ["energy", "time"]

@@ -38,6 +38,8 @@ def test_solver_and_time_limit_reach_every_run() -> None:
 
 
 def test_unknown_solver_is_bad_input() -> None:
-    result = runner.invoke(app, ["experiment", FIGURE, "--solver", "nope"])
+    result = runner.invoke(app, ["experiment", FIGURE, "--solver", "nope"], env={"COLUMNS": "300"})
     assert result.exit_code == 2
-    assert "unknown solver 'nope'" in result.output
+    text = " ".join(result.output.split())
+    assert "Invalid value for '--solver'" in text
+    assert "'nope' is not one of 'highs', 'scip'" in text
