@@ -219,6 +219,8 @@ def _environment(tmp_path: Path) -> tuple[Path, dict[str, str]]:
         + os.environ.get("PATH", ""),
         "PYTHONPATH": str(ROOT),
         "COLUMNS": "200",
+        # every progress line, as a terminal shows them (a log gets one every 5 s)
+        "ROBOCELL_PROGRESS_SECONDS": "0",
     }
     env.pop("FORCE_COLOR", None)
     return work, env

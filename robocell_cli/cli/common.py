@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import os
 import sys
-from collections.abc import Iterable
+import threading
+import time
+from collections.abc import Callable, Iterable
 from typing import Annotated, Any
 
 import typer
@@ -24,7 +27,9 @@ __all__ = [
     "EXIT_BAD_INPUT",
     "EXIT_FAILED",
     "EXIT_OK",
+    "PROGRESS_SECONDS_VARIABLE",
     "JsonFlag",
+    "ProgressLines",
     "SimulatorOptions",
     "StudyQuiet",
     "UsageError",
@@ -129,6 +134,64 @@ def is_interactive() -> bool:
     """Whether stderr is a terminal: progress (written to stderr) displays only then,
     whatever stdout is (a file, a pipe, JSON for another program)."""
     return sys.stderr.isatty()
+
+
+PROGRESS_SECONDS_VARIABLE = "ROBOCELL_PROGRESS_SECONDS"
+"""Environment variable: the seconds between two progress lines in a log (default 5)."""
+DEFAULT_PROGRESS_SECONDS = 5.0
+
+
+def progress_seconds() -> float:
+    """The seconds between two progress lines when stderr is not a terminal: the
+    ``ROBOCELL_PROGRESS_SECONDS`` environment variable if it is a number >= 0, else 5."""
+    try:
+        seconds = float(os.environ.get(PROGRESS_SECONDS_VARIABLE, DEFAULT_PROGRESS_SECONDS))
+    except ValueError:
+        return DEFAULT_PROGRESS_SECONDS
+    return seconds if seconds >= 0 else DEFAULT_PROGRESS_SECONDS
+
+
+class ProgressLines:
+    """Progress as plain lines on stderr, for a terminal and for a log alike.
+
+    On a terminal every line is shown.  When stderr is not a terminal (a log file, a CI
+    job) a line is shown at most every :func:`progress_seconds` seconds (the first one at
+    once, the others dropped in between), as plain text: no live display, no control
+    characters.  With ``quiet`` nothing is shown.
+
+    Parameters
+    ----------
+    quiet
+        ``-q`` was given.
+    interactive
+        Whether stderr is a terminal (default :func:`is_interactive`).
+    clock
+        Seconds of a monotonic clock (a test's own clock).
+    """
+
+    def __init__(
+        self,
+        quiet: bool,
+        interactive: bool | None = None,
+        clock: Callable[[], float] = time.monotonic,
+    ) -> None:
+        self.shown = not quiet
+        terminal = is_interactive() if interactive is None else interactive
+        self._every = 0.0 if terminal else progress_seconds()
+        self._clock = clock
+        self._last: float | None = None
+        self._lock = threading.Lock()  # the anytime solve reports from its solving threads
+
+    def __call__(self, line: str) -> None:
+        """Show ``line`` unless quiet or too soon after the previous one (in a log)."""
+        if not self.shown:
+            return
+        with self._lock:
+            now = self._clock()
+            if self._last is not None and now - self._last < self._every:
+                return
+            self._last = now
+            stderr.print(line, markup=False, highlight=False)
 
 
 def echo_json(text: str) -> None:

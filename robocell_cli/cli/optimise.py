@@ -12,12 +12,12 @@ from robocell_cli.cli.choices import CutsMode, EnergyChoice, Objective, Simulato
 from robocell_cli.cli.common import (
     EXIT_FAILED,
     JsonFlag,
+    ProgressLines,
     SimulatorOptions,
     UsageError,
     check_outputs,
     echo_json,
     handles_errors,
-    is_interactive,
     parse_key_values,
     plot_option_check,
     reported_errors,
@@ -119,7 +119,14 @@ def optimise(
             help="Write the JSON result to FILE (-: stdout, which then holds it alone).",
         ),
     ] = None,
-    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress on stderr.")] = False,
+    quiet: Annotated[
+        bool,
+        typer.Option(
+            "--quiet",
+            "-q",
+            help="No progress on stderr (else every line on a terminal, one every 5 s in a log).",
+        ),
+    ] = False,
     plot: Annotated[
         Path | None,
         typer.Option(
@@ -189,16 +196,16 @@ def optimise(
     model = load_cell(cell)
     if energy == "estimator":
         require_robot_models(model, cell, "--energy estimator")
-    progress = not quiet and is_interactive()
+    lines = ProgressLines(quiet)
 
     def say(msg: str) -> None:
-        stderr.print(f"[{model.name}] {msg}", markup=False)
+        lines(f"[{model.name}] {msg}")
 
     stopped: KeyboardInterrupt | None = None
     with reported_errors(file=cell), warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
-            result = api.optimise(model, options, progress=say if progress else None)
+            result = api.optimise(model, options, progress=say if lines.shown else None)
         except KeyboardInterrupt as exc:
             best = getattr(exc, "best", None)
             if not keep_interrupted:
@@ -291,18 +298,17 @@ def run_anytime_command(
     check_outputs(("--out", out), ("--plot", plot), inputs=[cell_path])
     model = load_cell(cell_path)
     sim = api.make_simulator(model, simulator, parse_key_values(sim_options, "--simulator-option"))
-    show = not quiet and is_interactive()
+    lines = ProgressLines(quiet)
 
     def say(p: Progress) -> None:
-        if not show:
+        if not lines.shown:
             return
         energy_text = "-" if p.energy is None else f"{p.energy:,.1f} J"
         bound_text = "-" if p.bound is None else f"{p.bound:,.1f} J"
         gap_text = "-" if p.gap is None else f"{100 * p.gap:.3f} %"
-        stderr.print(
+        lines(
             f"[{model.name}] {p.seconds:7.1f} s  energy {energy_text}  bound {bound_text}  "
-            f"gap {gap_text}  ({p.source})",
-            markup=False,
+            f"gap {gap_text}  ({p.source})"
         )
 
     with (
