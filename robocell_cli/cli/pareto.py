@@ -9,11 +9,13 @@ from typing import Annotated
 
 import typer
 
-from robocell_cli.cli.choices import SimulatorName
+from robocell_cli.cli.choices import SimulatorName, SolverName, TimeLimit
 from robocell_cli.cli.common import (
     EXIT_FAILED,
     JsonFlag,
+    ProgressLines,
     SimulatorOptions,
+    StudyQuiet,
     UsageError,
     check_outputs,
     echo_json,
@@ -21,8 +23,10 @@ from robocell_cli.cli.common import (
     handles_errors,
     parse_key_values,
     plot_option_check,
+    reported_errors,
+    stderr,
 )
-from robocell_cli.cli.experiment import print_rows
+from robocell_cli.cli.experiment import DEFAULTS, print_rows
 
 
 @handles_errors
@@ -39,6 +43,9 @@ def pareto(
     plot: Annotated[
         Path | None, typer.Option("--plot", help="Trade-off curve to FILE (.png/.svg).")
     ] = None,
+    solver: SolverName = DEFAULTS.solver,
+    time_limit: TimeLimit = DEFAULTS.time_limit,
+    quiet: StudyQuiet = False,
 ) -> None:
     """Energy-optimal schedules across cycle times: the energy/cycle-time trade-off."""
     if steps < 2:
@@ -51,7 +58,10 @@ def pareto(
     from robocell_cli import api
     from robocell_cli.cell.load import load_cell
     from robocell_cli.io import is_stdout, write_atomic
+    from robocell_cli.solve.options import OptimiseOptions
     from robocell_cli.studies.experiment import pareto as sweep
+
+    options = OptimiseOptions(solver=solver, time_limit=time_limit)
 
     plot_option_check(plot)
     check_outputs(("--out", out), ("--plot", plot), inputs=[cell])
@@ -59,15 +69,24 @@ def pareto(
     sim = api.make_simulator(
         model, simulator, parse_key_values(simulator_option, "--simulator-option")
     )
-    points = sweep(model, sim, steps, relax)
+    lines = ProgressLines(quiet)
+
+    def say(line: str) -> None:
+        lines(f"[{model.name}] {line}")
+
+    with reported_errors(file=cell):
+        points = sweep(model, sim, steps, relax, options, progress=say if lines.shown else None)
     if not points:
         fail("no collision-free time optimum: nothing to sweep", EXIT_FAILED)
     rows = [asdict(p) for p in points]
     text = json.dumps(
         {"cell": model.name, "points": rows, "units": {"cycle_time": "s", "energy": "J"}}, indent=2
     )
+    written = []
     if out is not None:
         write_atomic(out, text + "\n")
+        if not is_stdout(out):
+            written.append(out)
     if plot is not None:
         from robocell_cli.output import plots
 
@@ -83,9 +102,15 @@ def pareto(
             ),
             plot,
         )
+        written.append(plot)
+    if not quiet:
+        for path in written:
+            stderr.print(f"wrote {path}", markup=False)
     if is_stdout(out):  # stdout holds the JSON document alone
         return
     if as_json:
         echo_json(text)
+        return
+    if quiet:
         return
     print_rows(f"{model.name}: energy-optimal schedules by cycle time (s, J)", rows)

@@ -19,6 +19,7 @@ MILP's own value.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field, replace
 from typing import Any, Literal
 
@@ -354,12 +355,15 @@ def pareto(
     steps: int = 6,
     relax: float = 30.0,
     options: OptimiseOptions | None = None,
+    progress: Callable[[str], None] | None = None,
 ) -> list[ParetoPoint]:
     """Energy-optimal schedules from the time optimum to ``relax`` % longer, ``steps`` of them.
 
     Every optimisation is :func:`robocell_cli.optimise` with ``options`` (default
-    :class:`OptimiseOptions` ``()``, whose energy source ``auto`` decides the profiles).
+    :class:`OptimiseOptions` ``()``, whose energy source ``auto`` decides the profiles);
+    ``progress`` is called with a line after the time optimum and after each point.
     """
+    say = progress or (lambda _line: None)
     if steps < 2:
         raise ValueError(f"steps must be at least 2, got {steps}")
     options = options or OptimiseOptions()
@@ -370,6 +374,7 @@ def pareto(
     omega = timed.cycle_time
     if timed.stop_reason != StopReason.COLLISION_FREE or omega is None:
         return []
+    say(f"time optimum {omega:.6g} s; {steps} cycle times up to {relax:g} % longer")
     points = []
     resolutions = timed.resolutions
     for k in range(steps):
@@ -388,5 +393,10 @@ def pareto(
                 looped.energy.milp,
                 looped.simulation.energy if looped.simulation else None,
             )
+        )
+        energy = points[-1].milp_energy
+        say(
+            f"{k + 1}/{steps}: cycle {cycle:.6g} s, {points[-1].status}"
+            + ("" if energy is None else f", energy (MILP) {energy:,.1f} J")
         )
     return points

@@ -43,7 +43,7 @@ def test_simulator_choice_in_other_commands(command: str) -> None:
     assert _choices(_help(command), "--simulator") == ["auto", *available()]
 
 
-@pytest.mark.parametrize("command", ["experiment", "generate"])
+@pytest.mark.parametrize("command", ["experiment", "generate", "pareto"])
 def test_solver_choice_in_other_commands(command: str) -> None:
     """Every command with --solver lists the backends, as optimise does (issue 27)."""
     assert _choices(_help(command), "--solver") == backend_names()
