@@ -27,8 +27,7 @@ from robocell_cli.cli.errors import with_input_limit_advice
 from robocell_cli.cli.optimise import DEFAULTS
 
 if TYPE_CHECKING:
-    from rich.table import Table
-
+    from robocell_cli.output.tables import FittedTable
     from robocell_cli.studies.batch import Job, Row
 
 DEFAULT_TOLERANCE = 1.0
@@ -38,7 +37,7 @@ DASK_HINT = "install it with: pip install 'robocell[dask]'"
 """How to get what ``--scheduler`` needs."""
 
 
-def summary_table(rows: Sequence[Row]) -> Table:
+def summary_table(rows: Sequence[Row]) -> FittedTable:
     """One line per job (display rounding only; the files keep full precision)."""
     from robocell_cli.output.tables import Column, number, rich_table, text
     from robocell_cli.studies.batch import failed
@@ -63,6 +62,7 @@ def summary_table(rows: Sequence[Row]) -> Table:
             for row in rows
         ),
         styles=["red" if failed(row) else None for row in rows],
+        repeat=2,  # cell and job name a row
     )
 
 

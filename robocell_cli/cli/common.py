@@ -66,12 +66,25 @@ StudyQuiet = Annotated[
 ]
 """``-q`` of the studies (experiment, pareto)."""
 
+REDIRECTED_WIDTH = 140
+"""Width of the results written to a file or a pipe, unless ``COLUMNS`` says otherwise."""
+
+
+def results_width() -> int | None:
+    """The width results are laid out for: the terminal's (``None``) when stdout is one,
+    else ``COLUMNS`` if set, else :data:`REDIRECTED_WIDTH`."""
+    if sys.stdout.isatty():
+        return None
+    columns = os.environ.get("COLUMNS", "")
+    return int(columns) if columns.isdigit() and int(columns) > 0 else REDIRECTED_WIDTH
+
+
 stdout = LazyConsole(
     highlight=False,
     soft_wrap=True,
     markup=False,
     emoji=False,
-    width=None if sys.stdout.isatty() else 140,
+    width=results_width,
 )
 """The console for results (tables, reports); rich is imported when it first prints."""
 

@@ -54,10 +54,15 @@ R = TypeVar("R")
 
 class LazyConsole:
     """A :class:`rich.console.Console` created (and rich imported) when first used, so
-    that commands that print nothing through it start without rich."""
+    that commands that print nothing through it start without rich.
 
-    def __init__(self, **options: Any) -> None:
+    ``width``, if given, is asked for the width at every use (``None``: the terminal's), so
+    that a ``COLUMNS`` set after the console was made (a test's runner) still applies.
+    """
+
+    def __init__(self, width: Callable[[], int | None] | None = None, **options: Any) -> None:
         self._options = options
+        self._width = width
         self._console: Any = None
 
     @property
@@ -67,6 +72,10 @@ class LazyConsole:
             from rich.console import Console
 
             self._console = Console(**self._options)
+        if self._width is not None:
+            width = self._width()
+            if width is not None:
+                self._console.width = width
         return self._console
 
     def __getattr__(self, name: str) -> Any:

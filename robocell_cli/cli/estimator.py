@@ -30,9 +30,8 @@ from robocell_cli.cli.common import (
 )
 
 if TYPE_CHECKING:
-    from rich.table import Table
-
     from robocell_cli.estimator.model import ModelScores
+    from robocell_cli.output.tables import FittedTable
     from robocell_cli.simulators.base import Simulator
 
 estimator_app = typer.Typer(
@@ -129,7 +128,9 @@ def _fmt(value: float | None, digits: int = 2) -> str:
     return number(value, digits, grouping=False)
 
 
-def _scores_table(title: str, scores: dict[str, ModelScores], truth: ModelScores | None) -> Table:
+def _scores_table(
+    title: str, scores: dict[str, ModelScores], truth: ModelScores | None
+) -> FittedTable:
     from robocell_cli.estimator.features import TARGETS
     from robocell_cli.output.tables import Column, rich_table
 

@@ -12,13 +12,12 @@ from collections.abc import Sequence
 from dataclasses import asdict
 from typing import TYPE_CHECKING, Any
 
-from robocell_cli.output.tables import MISSING, Column, number, rich_table
+from robocell_cli.output.tables import MISSING, Column, FittedTable, number, rich_table
 from robocell_cli.schedule import Schedule, ScheduledVertex
 from robocell_cli.solve.result import Result
 
 if TYPE_CHECKING:
     from rich.console import Console
-    from rich.table import Table
     from rich.text import Text as RichText
 
     from robocell_cli.solve.anytime import AnytimeOutcome
@@ -113,11 +112,13 @@ def _in_cycle_order(vertices: Sequence[ScheduledVertex]) -> Sequence[ScheduledVe
     return order if len(order) == len(vertices) else vertices
 
 
-def schedule_table(schedule: Schedule) -> Table:
+def schedule_table(schedule: Schedule) -> FittedTable:
     """A table of the schedule, one row per vertex (display rounding only).
 
     Robots with alternatives list their vertices in the chosen order, with the chosen
-    position and path (the path's label names the vertex before).
+    position and path (the path's label names the vertex before).  Wider than the console
+    (many robots, alternatives, 80 columns), it is split into parts that each repeat the
+    robot and vertex columns (:class:`~robocell_cli.output.tables.FittedTable`).
     """
     from rich.text import Text as RichText  # rich only when a table is printed (start-up)
 
@@ -173,7 +174,7 @@ def schedule_table(schedule: Schedule) -> Table:
         rows.append(total_row + [""] * extra)
     title = f"{schedule.cell}: cycle time {number(schedule.cycle_time, 3, grouping=False)} s"
     columns = _SCHEDULE_COLUMNS + (_CHOICE_COLUMNS if choices else ())
-    return rich_table(title, columns, rows)
+    return rich_table(title, columns, rows, repeat=2)
 
 
 def print_result(console: Console, result: Result) -> None:
@@ -205,4 +206,5 @@ def print_result(console: Console, result: Result) -> None:
     for note in result.notes:
         lines.append(f"note: {note}")
     for line in lines:
-        console.print(line, markup=False, highlight=False)
+        # word-wrapped at the width: a long note does not run past an 80-column terminal
+        console.print(line, markup=False, highlight=False, soft_wrap=False)

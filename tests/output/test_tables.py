@@ -59,3 +59,50 @@ def test_no_negative_zero_is_shown() -> None:
     assert text(-0.0) == "0.00"
     records = [{"cell": "c", "difference_pct": -0.0001}]
     assert markdown_records(records).endswith("| c | 0.00 |")
+
+
+def _render(table: object, width: int) -> list[str]:
+    out = io.StringIO()
+    Console(file=out, width=width, color_system=None).print(table)
+    return out.getvalue().splitlines()
+
+
+def test_a_table_too_wide_is_split_into_parts_that_fit() -> None:
+    """Eight columns of 9-character numbers need 8 * 12 + 4 = 100 characters: in 60 they
+    come in parts, the name column repeated, every number whole."""
+    values = [[f"{1000 * (r + 1) + c:,.3f}" for c in range(7)] for r in range(3)]
+    table = rich_table(
+        "wide",
+        [Column("name", "left"), *(f"value {c}" for c in range(7))],
+        [[f"row{r}", *values[r]] for r in range(3)],
+    )
+    lines = _render(table, 60)
+    assert max(len(line) for line in lines) <= 60
+    titles = [line.strip() for line in lines if line.strip().startswith("wide")]
+    assert titles == ["wide (part 1 of 2)", "wide (part 2 of 2)"]
+    text = "\n".join(lines)
+    for row in values:
+        for value in row:
+            assert text.count(value) == 1  # shown once, whole
+    assert text.count("row0") == 2  # the name column in both parts
+    assert "…" not in text and "..." not in text
+
+
+def test_a_table_that_fits_stays_whole() -> None:
+    table = rich_table("t", [Column("name", "left"), "energy J"], [["A", "18,290.0"]])
+    lines = _render(table, 40)
+    assert lines[0].strip() == "t"
+    assert "18,290.0" in "\n".join(lines)
+
+
+def test_headers_wrap_before_values_are_cut() -> None:
+    """A long header wraps at its spaces; the values keep their width."""
+    table = rich_table(
+        "t",
+        [Column("name", "left"), "a rather long header", "another long header"],
+        [["x", "12,345.678", "1.000"]],
+    )
+    lines = _render(table, 34)
+    assert max(len(line) for line in lines) <= 34
+    assert "12,345.678" in "\n".join(lines)
+    assert "…" not in "\n".join(lines)
