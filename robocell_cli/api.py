@@ -26,6 +26,7 @@ from robocell_cli.cell.model import Cell
 from robocell_cli.energy.sources import EnergyModel, EnergySource
 from robocell_cli.errors import NoScheduleError, OptionsError, SimulatorError
 from robocell_cli.milp.backends import Interrupt
+from robocell_cli.milp.result import SolveStatus
 from robocell_cli.schedule import Schedule
 from robocell_cli.solve.checker import CheckReport, check_schedule, resolutions_to_check
 from robocell_cli.solve.loop import complete_measurements, interpolate_speeds, run_loop
@@ -362,7 +363,10 @@ def simulate(
     elif cycle is not None:
         fastest = fastest_at_cycle(build_graph(cell), cycle)
         if fastest.schedule is None:
-            raise NoScheduleError(f"no schedule at {cycle:g} s: {fastest.status.value}")
+            raise NoScheduleError(
+                f"no schedule at {cycle:g} s: {fastest.status.value}",
+                shortest_cycle=_shortest_cycle(cell),
+            )
         plan = interpolate_speeds(cell, fastest.schedule)
     else:
         limit = 100.0 if speed is None else speed
@@ -376,8 +380,23 @@ def simulate(
             ) from None
         timed = optimise_time(graph)
         if timed.schedule is None:
-            raise NoScheduleError(f"no schedule at {limit:g} %: {timed.status.value}")
+            raise _no_uniform_schedule(cell, limit, timed.status)
         plan = timed.schedule.with_speeds(
             {v.name: limit for robot in timed.schedule.robots for v in robot.vertices}
         )
     return SimulationRun(cell, plan, sim.name, sim.run(cell, plan))
+
+
+def _shortest_cycle(cell: Cell) -> float | None:
+    """The shortest cycle time of any schedule of ``cell``, each movement's speed free and
+    collisions ignored (what ``simulate`` ignores too), s; ``None`` if there is none."""
+    free = optimise_time(build_graph(cell))
+    return free.cycle_time if free.schedule is not None else None
+
+
+def _no_uniform_schedule(cell: Cell, speed: float, status: SolveStatus) -> NoScheduleError:
+    """Why no schedule runs every movement at ``speed`` %, with :func:`_shortest_cycle`."""
+    message = f"no schedule at {speed:g} %: {status.value}"
+    if status == SolveStatus.INFEASIBLE:
+        message += " (every movement at that speed cannot meet the links at any cycle time)"
+    return NoScheduleError(message, shortest_cycle=_shortest_cycle(cell))

@@ -100,7 +100,18 @@ class EnergyDataError(RobocellError):
 
 
 class NoScheduleError(RobocellError):
-    """No schedule exists for what was asked, or none was found within the limits."""
+    """No schedule exists for what was asked, or none was found within the limits.
+
+    Attributes
+    ----------
+    shortest_cycle : float or None
+        The shortest cycle time at which a schedule does exist, s, where it was worked out
+        (e.g. with every movement's speed free, when a uniform speed has none).
+    """
+
+    def __init__(self, message: str, shortest_cycle: float | None = None) -> None:
+        super().__init__(message)
+        self.shortest_cycle = shortest_cycle
 
 
 class SimulatorError(RobocellError):

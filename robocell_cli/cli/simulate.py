@@ -21,7 +21,26 @@ from robocell_cli.cli.common import (
     plot_option_check,
     stdout,
 )
+from robocell_cli.errors import NoScheduleError
 from robocell_cli.io import is_stdout, write_atomic
+
+
+def no_schedule_advice(exc: NoScheduleError, cycle: float | None, cell_cycle: float | None) -> str:
+    """What to try when no baseline schedule exists: ``--cycle S`` (a longer one if
+    ``cycle`` was given), with the shortest cycle time a schedule has (each movement's speed
+    free) and the cell's own cycle time, where known."""
+    known = []
+    if exc.shortest_cycle is not None:
+        known.append(f"the shortest the links allow is {exc.shortest_cycle:.6g} s")
+    if cell_cycle is not None:
+        known.append(f"the cell's own cycle time is {cell_cycle:g} s")
+    where = f" ({'; '.join(known)})" if known else ""
+    if cycle is not None:
+        return f"give a longer --cycle{where}"
+    return (
+        "give --cycle S to simulate the fastest schedule at a cycle time of S s, each "
+        f"movement as fast as the links allow{where}"
+    )
 
 
 @handles_errors
@@ -75,14 +94,21 @@ def simulate(
             raise InputError(
                 [Problem(str(schedule), None, None, "", f"does not match the cell: {mismatch[0]}")]
             )
-    run = api.simulate(
-        model,
-        plan,
-        speed=speed,
-        cycle=cycle,
-        simulator=simulator,
-        simulator_options=parse_key_values(simulator_option, "--simulator-option"),
-    )
+    try:
+        run = api.simulate(
+            model,
+            plan,
+            speed=speed,
+            cycle=cycle,
+            simulator=simulator,
+            simulator_options=parse_key_values(simulator_option, "--simulator-option"),
+        )
+    except NoScheduleError as exc:
+        if plan is not None:
+            raise
+        raise NoScheduleError(
+            f"{exc}; {no_schedule_advice(exc, cycle, model.cycle_time)}"
+        ) from None
     model, outcome = run.cell, run.result
     doc = {
         "cell": model.name,
