@@ -204,7 +204,9 @@ class ProgressLines:
             if self._last is not None and now - self._last < self._every:
                 return
             self._last = now
-            stderr.print(line, markup=False, highlight=False)
+            # plain text, without rich: the line as it is, and no rich to import for it
+            sys.stderr.write(line + "\n")
+            sys.stderr.flush()
 
 
 def echo_json(text: str) -> None:

@@ -69,7 +69,10 @@ def test_batch_writes_files_and_reports_a_failed_job(tmp_path: Path) -> None:
     with out_csv.open(newline="") as handle:
         table = list(csv.DictReader(handle))
     assert tuple(table[0]) == ROW_FIELDS and len(table) == 3
-    assert float(table[2]["energy_evaluated"]) == rows[2]["energy_evaluated"]
+    # the CSV rounds to 1e-6 J (studies.batch.CSV_DECIMALS), the JSON lines keep every digit
+    assert float(table[2]["energy_evaluated"]) == pytest.approx(
+        rows[2]["energy_evaluated"], abs=5e-7
+    )
 
 
 def test_expect_passes_against_its_own_output(baseline: Path) -> None:
