@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import os
 import sys
-from collections.abc import Iterable
+import threading
+import time
+from collections.abc import Callable, Iterable
 from typing import Annotated, Any
 
 import typer
@@ -24,8 +27,11 @@ __all__ = [
     "EXIT_BAD_INPUT",
     "EXIT_FAILED",
     "EXIT_OK",
+    "PROGRESS_SECONDS_VARIABLE",
     "JsonFlag",
+    "ProgressLines",
     "SimulatorOptions",
+    "StudyQuiet",
     "UsageError",
     "check_outputs",
     "echo_json",
@@ -47,17 +53,38 @@ SimulatorOptions = Annotated[
     typer.Option(
         "--simulator-option",
         "-S",
+        metavar="KEY=VALUE",
         help="KEY=VALUE option for the simulator (e.g. program=./sim.py); repeatable.",
     ),
 ]
 JsonFlag = Annotated[bool, typer.Option("--json", help="Machine output on stdout.")]
+StudyQuiet = Annotated[
+    bool,
+    typer.Option(
+        "--quiet", "-q", help="No progress on stderr, no tables on stdout (only --json or files)."
+    ),
+]
+"""``-q`` of the studies (experiment, pareto)."""
+
+REDIRECTED_WIDTH = 140
+"""Width of the results written to a file or a pipe, unless ``COLUMNS`` says otherwise."""
+
+
+def results_width() -> int | None:
+    """The width results are laid out for: the terminal's (``None``) when stdout is one,
+    else ``COLUMNS`` if set, else :data:`REDIRECTED_WIDTH`."""
+    if sys.stdout.isatty():
+        return None
+    columns = os.environ.get("COLUMNS", "")
+    return int(columns) if columns.isdigit() and int(columns) > 0 else REDIRECTED_WIDTH
+
 
 stdout = LazyConsole(
     highlight=False,
     soft_wrap=True,
     markup=False,
     emoji=False,
-    width=None if sys.stdout.isatty() else 140,
+    width=results_width,
 )
 """The console for results (tables, reports); rich is imported when it first prints."""
 
@@ -120,6 +147,66 @@ def is_interactive() -> bool:
     """Whether stderr is a terminal: progress (written to stderr) displays only then,
     whatever stdout is (a file, a pipe, JSON for another program)."""
     return sys.stderr.isatty()
+
+
+PROGRESS_SECONDS_VARIABLE = "ROBOCELL_PROGRESS_SECONDS"
+"""Environment variable: the seconds between two progress lines in a log (default 5)."""
+DEFAULT_PROGRESS_SECONDS = 5.0
+
+
+def progress_seconds() -> float:
+    """The seconds between two progress lines when stderr is not a terminal: the
+    ``ROBOCELL_PROGRESS_SECONDS`` environment variable if it is a number >= 0, else 5."""
+    try:
+        seconds = float(os.environ.get(PROGRESS_SECONDS_VARIABLE, DEFAULT_PROGRESS_SECONDS))
+    except ValueError:
+        return DEFAULT_PROGRESS_SECONDS
+    return seconds if seconds >= 0 else DEFAULT_PROGRESS_SECONDS
+
+
+class ProgressLines:
+    """Progress as plain lines on stderr, for a terminal and for a log alike.
+
+    On a terminal every line is shown.  When stderr is not a terminal (a log file, a CI
+    job) a line is shown at most every :func:`progress_seconds` seconds (the first one at
+    once, the others dropped in between), as plain text: no live display, no control
+    characters.  With ``quiet`` nothing is shown.
+
+    Parameters
+    ----------
+    quiet
+        ``-q`` was given.
+    interactive
+        Whether stderr is a terminal (default :func:`is_interactive`).
+    clock
+        Seconds of a monotonic clock (a test's own clock).
+    """
+
+    def __init__(
+        self,
+        quiet: bool,
+        interactive: bool | None = None,
+        clock: Callable[[], float] = time.monotonic,
+    ) -> None:
+        self.shown = not quiet
+        terminal = is_interactive() if interactive is None else interactive
+        self._every = 0.0 if terminal else progress_seconds()
+        self._clock = clock
+        self._last: float | None = None
+        self._lock = threading.Lock()  # the anytime solve reports from its solving threads
+
+    def __call__(self, line: str) -> None:
+        """Show ``line`` unless quiet or too soon after the previous one (in a log)."""
+        if not self.shown:
+            return
+        with self._lock:
+            now = self._clock()
+            if self._last is not None and now - self._last < self._every:
+                return
+            self._last = now
+            # plain text, without rich: the line as it is, and no rich to import for it
+            sys.stderr.write(line + "\n")
+            sys.stderr.flush()
 
 
 def echo_json(text: str) -> None:

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Annotated
 import typer
 
 from robocell_cli.cli.common import (
+    SimulatorOptions,
     UsageError,
     check_outputs,
     echo_json,
@@ -29,9 +30,8 @@ from robocell_cli.cli.common import (
 )
 
 if TYPE_CHECKING:
-    from rich.table import Table
-
     from robocell_cli.estimator.model import ModelScores
+    from robocell_cli.output.tables import FittedTable
     from robocell_cli.simulators.base import Simulator
 
 estimator_app = typer.Typer(
@@ -128,7 +128,9 @@ def _fmt(value: float | None, digits: int = 2) -> str:
     return number(value, digits, grouping=False)
 
 
-def _scores_table(title: str, scores: dict[str, ModelScores], truth: ModelScores | None) -> Table:
+def _scores_table(
+    title: str, scores: dict[str, ModelScores], truth: ModelScores | None
+) -> FittedTable:
     from robocell_cli.estimator.features import TARGETS
     from robocell_cli.output.tables import Column, rich_table
 
@@ -249,9 +251,7 @@ def evaluate(
     simulator: Annotated[
         str, typer.Option("--simulator", help="Energy-measuring simulator.")
     ] = "physics",
-    simulator_option: Annotated[
-        list[str] | None, typer.Option("--simulator-option", "-S", help="KEY=VALUE.")
-    ] = None,
+    simulator_option: SimulatorOptions = None,
     model: Annotated[
         Path | None, typer.Option("--model", "-m", help="Model JSON (default: the shipped one).")
     ] = None,

@@ -10,10 +10,11 @@ from typing import Annotated, Any
 
 import typer
 
-from robocell_cli.cli.choices import SimulatorName
+from robocell_cli.cli.choices import SimulatorName, SolverName, TimeLimit
 from robocell_cli.cli.common import (
     JsonFlag,
     SimulatorOptions,
+    StudyQuiet,
     UsageError,
     check_outputs,
     echo_json,
@@ -23,6 +24,10 @@ from robocell_cli.cli.common import (
     reported_errors,
     stdout,
 )
+from robocell_cli.solve.options import OptimiseOptions
+
+DEFAULTS = OptimiseOptions()
+"""The defaults of the options the experiment's optimisations take (optimise's)."""
 
 TABLE_KEYS = ("5.1", "5.2", "5.3", "5.4")
 """The thesis's tables, each written as ``table-5-N.csv`` by ``--out-dir``."""
@@ -36,12 +41,12 @@ OUT_DIR_FILES = ("experiment.json", *(_table_file(k) for k in TABLE_KEYS), "tabl
 """The files ``--out-dir`` writes (all of them, or none)."""
 
 
-def _csv(rows: list[dict[str, Any]]) -> str:
+def _csv(columns: tuple[str, ...], rows: list[dict[str, Any]]) -> str:
+    """A table as CSV: the header always, then one line per row."""
     buffer = io.StringIO()
-    if rows:
-        writer = csv.DictWriter(buffer, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
+    writer = csv.DictWriter(buffer, fieldnames=columns)
+    writer.writeheader()
+    writer.writerows(rows)
     return buffer.getvalue()
 
 
@@ -83,16 +88,9 @@ def experiment(
         Path | None,
         typer.Option("--plot", help="Energy/cycle-time plot of the runs to FILE (.png/.svg)."),
     ] = None,
-    solver: Annotated[
-        str | None, typer.Option("--solver", help="MILP backend (default: optimise's).")
-    ] = None,
-    time_limit: Annotated[
-        float | None, typer.Option("--time-limit", help="Solver time limit per MILP, s.")
-    ] = None,
-    quiet: Annotated[
-        bool,
-        typer.Option("--quiet", "-q", help="No tables on stdout (only --json or --out-dir)."),
-    ] = False,
+    solver: SolverName = DEFAULTS.solver,
+    time_limit: TimeLimit = DEFAULTS.time_limit,
+    quiet: StudyQuiet = False,
 ) -> None:
     """Run the thesis's protocol (baseline, T, T+E1, T+E2, relaxed) and print Tables 5.1-5.4."""
     from robocell_cli.solve.options import check_relax
@@ -105,21 +103,19 @@ def experiment(
     from robocell_cli import api
     from robocell_cli.cell.load import load_cell
     from robocell_cli.io import check_output_files, write_files
-    from robocell_cli.studies.experiment import markdown_tables, run_experiment, tables
+    from robocell_cli.studies.experiment import (
+        TABLE_COLUMNS,
+        markdown_tables,
+        run_experiment,
+        tables,
+    )
 
     plot_option_check(plot)
     check_outputs(("--plot", plot), inputs=tuple(cells))
     if out_dir is not None:  # before any work: the directory, its files, the inputs
         check_output_files(out_dir, OUT_DIR_FILES, replace=True, inputs=cells, what="--out-dir")
     sim_options = parse_key_values(simulator_option, "--simulator-option")
-    from robocell_cli.solve.options import OptimiseOptions
-
-    chosen: dict[str, Any] = {}
-    if solver is not None:
-        chosen["solver"] = solver
-    if time_limit is not None:
-        chosen["time_limit"] = time_limit
-    options = OptimiseOptions(**chosen)
+    options = OptimiseOptions(solver=solver, time_limit=time_limit)
     results = []
     for path in cells:
         cell = load_cell(path)
@@ -152,7 +148,7 @@ def experiment(
         files = {"experiment.json": json.dumps(docs, indent=2) + "\n"}
         for key in TABLE_KEYS:
             rows = [row for r in results for row in tables(r)[key]]
-            files[_table_file(key)] = _csv(rows)
+            files[_table_file(key)] = _csv(TABLE_COLUMNS[key], rows)
         files["tables.md"] = markdown_tables(results)
         # all or nothing; existing files replaced, a symbolic link itself (never followed)
         write_files(out_dir, files, replace=True, inputs=cells, what="--out-dir")
