@@ -221,8 +221,8 @@ def optimise_anytime(
     collision-free time optimum lengthened by ``relax`` %; collisions are the cell's
     declared zones.  ``simulator`` (default: the cell's default simulator) measures what
     the cell lacks first and runs the best schedule at the end; ``interrupt`` stops the run
-    from another thread (Ctrl-C does the same in the main thread), which returns the best
-    schedule so far.
+    from another thread (Ctrl-C or SIGTERM does the same in the main thread), which returns
+    the best schedule so far, not simulated (a stop is not kept waiting for a simulation).
 
     Raises
     ------
@@ -243,7 +243,8 @@ def optimise_anytime(
         )
         outcome = replace(outcome, outcome=best)
         assert best.schedule is not None
-        simulation = sim.run(measured, best.schedule)
+        if outcome.stopped != "interrupted":
+            simulation = sim.run(measured, best.schedule)
     return AnytimeRun(outcome, simulation)
 
 

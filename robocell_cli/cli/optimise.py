@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+import signal
 import warnings
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, NoReturn
 
 import typer
 
@@ -25,7 +26,7 @@ from robocell_cli.cli.common import (
     stderr,
     stdout,
 )
-from robocell_cli.cli.errors import NO_SOLUTION_ADVICE, exit_interrupted
+from robocell_cli.cli.errors import NO_SOLUTION_ADVICE, Terminated, exit_interrupted
 from robocell_cli.milp.result import SolveStatus
 from robocell_cli.solve.options import OptimiseOptions
 
@@ -134,7 +135,7 @@ def optimise(
             help="On Ctrl-C or SIGTERM during a solve, write the best schedule so far "
             '(checked against every declared zone; "stopped": "interrupted" in the JSON) '
             "and still exit 130 or 143.  Without it an interrupted run leaves its outputs "
-            "untouched.  --anytime always keeps its best schedule.",
+            "untouched (with --anytime too).",
         ),
     ] = False,
 ) -> None:
@@ -168,6 +169,7 @@ def optimise(
             out,
             quiet,
             plot,
+            keep_interrupted,
         )
         return
     options = OptimiseOptions(
@@ -268,8 +270,14 @@ def run_anytime_command(
     out: Path | None,
     quiet: bool,
     plot: Path | None,
+    keep_interrupted: bool = False,
 ) -> None:
-    """``optimise --anytime``: check options, run the anytime solve, simulate, report."""
+    """``optimise --anytime``: check options, run the anytime solve, simulate, report.
+
+    Ctrl-C or SIGTERM stops every phase of the run (the time optimum's solves included) and
+    exits 130 or 143; the outputs are written only with ``keep_interrupted`` and a schedule
+    (the best so far, checked, not simulated), else left untouched.
+    """
     from robocell_cli import api
     from robocell_cli.cell.load import load_cell
     from robocell_cli.io import is_stdout, write_atomic
@@ -327,6 +335,14 @@ def run_anytime_command(
         )
     result, simulation, outcome, graph = run.anytime, run.simulation, run.result, run.anytime.graph
     _show_warnings(caught)
+    interrupted = result.stopped == "interrupted"
+    if interrupted and (not keep_interrupted or outcome.schedule is None):
+        if keep_interrupted:
+            stderr.print(
+                "stopped: interrupted before any schedule that passes the checker: nothing written",
+                markup=False,
+            )
+        _exit_anytime_interrupted(result.stop_signal)
     doc = with_extra(outcome.to_dict(), anytime_document(result, simulation))
     if plot is not None and outcome.schedule is not None:
         from robocell_cli.output import plots
@@ -345,12 +361,14 @@ def run_anytime_command(
             echo_json(text)
         else:
             print_result(stdout.console, outcome)
-    if result.stopped == "interrupted":
+    if interrupted:
         stderr.print(
-            "stopped: interrupted; the best schedule so far is reported"
-            + (f" (written to {out})" if out is not None else ""),
+            "stopped: interrupted; the best schedule so far is reported "
+            "(checked, not proven optimal, not simulated)"
+            + (f" and written to {out}" if out is not None else ""),
             markup=False,
         )
+        _exit_anytime_interrupted(result.stop_signal)
     problems = []
     if outcome.schedule is None:
         advice = "raise --time-limit"
@@ -380,3 +398,8 @@ def run_anytime_command(
         for line in problems:
             stderr.print(f"error: {line}", markup=False)
         raise typer.Exit(EXIT_FAILED)
+
+
+def _exit_anytime_interrupted(signum: int | None) -> NoReturn:
+    """Exit as every interrupted command does: 130 after Ctrl-C, 143 after SIGTERM."""
+    exit_interrupted(Terminated() if signum == signal.SIGTERM else KeyboardInterrupt())

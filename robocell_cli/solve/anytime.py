@@ -56,8 +56,9 @@ used only at the end (it never steers the search).  ``max_rounds`` makes a run w
 limits do not bind exactly reproducible.
 
 Stopping: proven (gap at most ``relative_gap``), the time limit, ``max_rounds``, or an
-:class:`~robocell_cli.milp.backends.Interrupt` (Ctrl-C in the CLI): in every case the best
-schedule found so far is returned, checked.
+:class:`~robocell_cli.milp.backends.Interrupt` (Ctrl-C or SIGTERM in the main thread; it
+reaches every solve, the time optimum's included): in every case the best schedule found so
+far is returned, checked.
 """
 
 from __future__ import annotations
@@ -110,6 +111,9 @@ from robocell_cli.solve.optimise import fastest_at_cycle, optimise_time, relaxed
 from robocell_cli.solve.result import EnergyFigures, Result
 
 _log = logging.getLogger(__name__)
+
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+"""The signals that interrupt a run started in the main thread (one rule for both)."""
 
 TIME_SHARE = 0.4
 """Largest share of the budget the derivation of the cycle time (time MILP loop) may use."""
@@ -230,6 +234,10 @@ class AnytimeOutcome:
     failure
         Why no schedule was found, when none was (e.g. ``no schedule exists at cycle time
         5 s``), else empty.
+    stop_signal
+        The signal that stopped the run (``signal.SIGINT`` or ``signal.SIGTERM``, received
+        in the main thread), else ``None`` (an :class:`Interrupt` set by the caller, or not
+        interrupted).
     """
 
     outcome: Result
@@ -242,6 +250,7 @@ class AnytimeOutcome:
     graph: CellGraph
     notes: list[str] = field(default_factory=list)
     failure: str = ""
+    stop_signal: int | None = None
 
     @property
     def energy(self) -> float | None:
@@ -790,14 +799,30 @@ class _Run:
                 threads=1,
                 seed=self.options.seed,
             )
+            # the run's interrupt reaches these solves too: the time optimum of a large
+            # cell takes minutes, and Ctrl-C must not wait for it
             if cycle is None:
                 outcome = optimise_time(
-                    graph, resolutions, self.options.solver, options, energy=self.energy
+                    graph,
+                    resolutions,
+                    self.options.solver,
+                    options,
+                    energy=self.energy,
+                    interrupt=self.interrupt,
                 )
             else:
                 outcome = fastest_at_cycle(
-                    graph, cycle, resolutions, self.options.solver, options, choices, self.energy
+                    graph,
+                    cycle,
+                    resolutions,
+                    self.options.solver,
+                    options,
+                    choices,
+                    self.energy,
+                    interrupt=self.interrupt,
                 )
+            if self.interrupt.is_set:  # an interrupted solve's schedule is not the optimum
+                return None
             if outcome.schedule is None and choices is not None:
                 self.notes.append(
                     f"the default choices at {cycle:.6g} s: {outcome.status.value}; "
@@ -1283,8 +1308,9 @@ def optimise_anytime(
     ``cycle_time`` in s, or ``None`` for the collision-free time optimum lengthened by
     ``relax`` %.  ``progress`` is called (from the solving threads) whenever the incumbent
     or the bound changes; ``interrupt`` stops the run from another thread (or from a signal
-    handler), which then returns the best schedule found.  A ``KeyboardInterrupt`` in the
-    calling thread does the same.
+    handler), which then returns the best schedule found.  Ctrl-C (SIGINT) or SIGTERM does
+    the same when the run is in the main thread (its handlers are installed for the run;
+    the outcome's ``stop_signal`` says which signal came).
 
     Raises
     ------
@@ -1423,15 +1449,17 @@ def optimise_anytime(
 
     signalled: list[int] = []
 
-    def on_sigint(signum: int, _frame: object) -> None:
+    def on_signal(signum: int, _frame: object) -> None:
         signalled.append(signum)
         interrupt.interrupt()
 
-    # Ctrl-C: a handler, not KeyboardInterrupt, so the threads finish their solves cleanly
-    # (an interrupted Thread.join can leave a thread running into interpreter shutdown)
-    previous = None
+    # Ctrl-C and SIGTERM alike: a handler, not KeyboardInterrupt, so the threads finish
+    # their solves cleanly (an interrupted Thread.join can leave a thread running into
+    # interpreter shutdown), and every phase, the time optimum included, stops through the
+    # interrupt with the best schedule so far
+    previous = {}
     if threading.current_thread() is threading.main_thread():
-        previous = signal.signal(signal.SIGINT, on_sigint)
+        previous = {stop: signal.signal(stop, on_signal) for stop in STOP_SIGNALS}
     try:
         threading.Thread(target=guarded(search), name="anytime-search", daemon=True).start()
         while not all(done.is_set() for done in finished):
@@ -1440,15 +1468,17 @@ def optimise_anytime(
                 # proven, or the solves' own limits (which omit model translation) overrun
                 interrupt.interrupt()
     finally:
-        if previous is not None:
-            signal.signal(signal.SIGINT, previous)
+        for stop, handler in previous.items():
+            signal.signal(stop, handler)
     interrupted = bool(signalled)
     run.debug(f"threads left: {[t.name for t in threading.enumerate()]}")
     if errors:
         raise errors[0]
     natural = run.remaining() <= 0 or state.proven(options.relative_gap)
     interrupted = interrupted or (interrupt.is_set and not natural)
-    return _finish(run, state, started, interrupted)
+    outcome = _finish(run, state, started, interrupted)
+    outcome.stop_signal = signalled[0] if signalled else None
+    return outcome
 
 
 def _finish(run: _Run, state: _State, started: float, interrupted: bool) -> AnytimeOutcome:

@@ -21,6 +21,9 @@ from robocell_cli.energy.sources import (
 from robocell_cli.milp.backends import (
     DEFAULT_BACKEND,
     Backend,
+    Interrupt,
+    MathOptBackend,
+    SolveHooks,
     SolveInterrupted,
     SolveOptions,
     get_backend,
@@ -61,10 +64,17 @@ def _solve(
     options: SolveOptions,
     graph: CellGraph,
     finish: Callable[[SolveResult], Result],
+    interrupt: Interrupt | None = None,
 ) -> SolveResult:
     """``backend.solve(model, options)``; on an interrupt, :class:`InterruptedWithBest` with
-    ``finish`` of the best solution so far."""
+    ``finish`` of the best solution so far.
+
+    ``interrupt`` (a MathOpt backend's hook) stops the solve from another thread: it then
+    returns its best solution so far (status ``feasible`` or ``no_solution``), no exception.
+    """
     try:
+        if interrupt is not None and isinstance(backend, MathOptBackend):
+            return backend.solve(model, options, SolveHooks(interrupt=interrupt))
         return backend.solve(model, options)
     except SolveInterrupted as exc:
         if isinstance(exc, InterruptedWithBest):
@@ -112,6 +122,7 @@ def optimise_time(
     options: SolveOptions | None = None,
     fastest_movements: bool = True,
     energy: EnergyModel | None = None,
+    interrupt: Interrupt | None = None,
 ) -> Result:
     """Minimise the cycle time (thesis 3.1) respecting ``resolutions``.
 
@@ -122,7 +133,8 @@ def optimise_time(
     time-optimal schedule, and its energy, independent of the solver that found it.
 
     The schedule's energies are evaluated with ``energy`` (default: the cell's measured
-    profiles where it has them).
+    profiles where it has them).  ``interrupt`` stops both solves from another thread (the
+    anytime solve's Ctrl-C): the result is then the first solve's best so far, not optimal.
     """
     resolutions = tuple(resolutions)
     built = build_time_milp(graph, resolutions)
@@ -134,9 +146,10 @@ def optimise_time(
     def finish(result: SolveResult) -> Result:
         return _finish(built, graph, result, energy, resolutions, None)
 
-    result = _solve(backend, built.model, options, graph, finish)
-    if fastest_movements and result.status == SolveStatus.OPTIMAL:
-        second = _fastest_at_optimum(built, result, backend, options, graph, finish)
+    result = _solve(backend, built.model, options, graph, finish, interrupt)
+    stopped = interrupt is not None and interrupt.is_set
+    if fastest_movements and result.status == SolveStatus.OPTIMAL and not stopped:
+        second = _fastest_at_optimum(built, result, backend, options, graph, finish, interrupt)
         if second is not None:
             result = second
     return finish(result)
@@ -171,6 +184,7 @@ def _fastest_at_optimum(
     options: SolveOptions,
     graph: CellGraph,
     finish: Callable[[SolveResult], Result],
+    interrupt: Interrupt | None = None,
 ) -> SolveResult | None:
     """Re-solve with tau fixed at its optimum: shortest movements, then earliest starts
     (interrupted: ``finish`` of its best solution so far, at the optimal cycle time)."""
@@ -178,8 +192,8 @@ def _fastest_at_optimum(
     spec = built.model.variables[built.frame.tau.index]
     tau_star = first.values[built.frame.tau.index]
     fastest = fastest_model(built, min(tau_star, spec.ub), spec.ub)
-    second = _solve(backend, fastest, options, graph, finish)
-    if not second.status.has_solution:
+    second = _solve(backend, fastest, options, graph, finish, interrupt)
+    if not second.status.has_solution or (interrupt is not None and interrupt.is_set):
         return None
     # report the cycle-time objective and bound of the first solve, the second's values
     return replace(
@@ -199,6 +213,7 @@ def fastest_at_cycle(
     options: SolveOptions | None = None,
     choices: Mapping[tuple[str, int, int], float] | None = None,
     energy: EnergyModel | None = None,
+    interrupt: Interrupt | None = None,
 ) -> Result:
     """The schedule a controller without optimisation runs at ``cycle_time`` s.
 
@@ -207,7 +222,8 @@ def fastest_at_cycle(
     everything at full speed (fixed-length work, stay limits).  ``choices`` fixes
     alternative selections, (kind, vertex, index) -> 0 or 1 (x_iq for ``"position"``,
     y_it for ``"path"``); the others stay free.  ``energy`` evaluates and checks the
-    schedule (default: the cell's measured profiles, if it has them).
+    schedule (default: the cell's measured profiles, if it has them).  ``interrupt``
+    stops the solve from another thread.
     """
     resolutions = tuple(resolutions)
     built = build_time_milp(graph, resolutions)
@@ -223,7 +239,7 @@ def fastest_at_cycle(
     def finish(result: SolveResult) -> Result:
         return _finish(built, graph, result, energy, resolutions, cycle_time)
 
-    result = _solve(get_backend(solver), model, options or SolveOptions(), graph, finish)
+    result = _solve(get_backend(solver), model, options or SolveOptions(), graph, finish, interrupt)
     outcome = finish(result)
     return replace(
         outcome, notes=(f"fastest schedule at {cycle_time:g} s, no energy optimisation",)

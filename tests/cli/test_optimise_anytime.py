@@ -1,19 +1,14 @@
-"""``robocell optimise --anytime``: CLI runner and a subprocess smoke test with Ctrl-C."""
+"""``robocell optimise --anytime`` through the CLI runner (its signals: tests/signals/)."""
 
 from __future__ import annotations
 
 import json
-import os
-import signal
-import subprocess
-import sys
-import time
 from pathlib import Path
 
 import pytest
 from typer.testing import CliRunner
 
-from benchmarks.generate import make_cell, to_yaml
+from benchmarks.generate import to_yaml
 from robocell_cli.cli.app import app
 from tests.conftest import ROOT, example
 
@@ -87,51 +82,6 @@ def test_no_schedule_in_time_suggests_the_cells_own_cycle_time(tmp_path: Path) -
     assert cell.cycle_time is not None
     assert f"--cycle {cell.cycle_time:g}" in result.stderr
     assert "Traceback" not in result.output
-
-
-@pytest.mark.slow
-@pytest.mark.skipif(sys.platform == "win32", reason="POSIX signals")
-def test_ctrl_c_writes_the_best_schedule_so_far(tmp_path: Path) -> None:
-    """SIGINT a long run: it ends within seconds, not at the limit, and says it was stopped."""
-    cell = tmp_path / "large.yaml"
-    cell.write_text(to_yaml(make_cell(12, 50, 24, 1200, 1)), encoding="utf-8")
-    out = tmp_path / "best.json"
-    env = {**os.environ, "PYTHONPATH": str(ROOT)}
-    proc = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "robocell_cli",
-            "optimise",
-            str(cell),
-            "--anytime",
-            "--time-limit",
-            "300",
-            "--relax",
-            "5",
-            "--out",
-            str(out),
-            "--json",
-        ],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-        env=env,
-    )
-    time.sleep(8.0)
-    sent = time.perf_counter()
-    proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=120)
-    assert time.perf_counter() - sent < 60.0  # far below the 300-s limit
-    assert "Traceback" not in err
-    doc = json.loads(out.read_text(encoding="utf-8"))
-    assert doc["stopped"] == "interrupted"
-    if doc["robots"]:  # a schedule existed by then: written, checked, exit 0
-        assert proc.returncode == 0, err
-        assert doc["check"]["ok"] and doc["status"] == "feasible"
-        assert "stopped: interrupted" in err
-    else:
-        assert proc.returncode == 1, err
 
 
 def test_anytime_schedule_the_milp_made_touch_is_reported_collision_free() -> None:

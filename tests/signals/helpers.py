@@ -18,7 +18,7 @@ from robocell_cli.milp.backends import (
     register_backend,
 )
 from robocell_cli.milp.model import LinearModel
-from robocell_cli.milp.result import SolveResult
+from robocell_cli.milp.result import SolveResult, SolveStatus
 from robocell_cli.simulators.command import CommandSimulator
 from robocell_cli.studies.batch import Job, Row
 from tests.milp.hard import market_split, with_market_split
@@ -77,10 +77,62 @@ class HardCellBackend(MathOptBackend):
         return replace(result, values=result.values[:n])
 
 
+class HardPhaseBackend(MathOptBackend):
+    """SCIP, but one phase of the anytime solve gets a market split instead of its MILPs,
+    stopped only by the run's interrupt (the hooks' ``interrupt``, nothing else of them):
+    the run stays in that phase until it is interrupted.
+
+    ``phase`` ``time``: the time MILPs (the time optimum, before any schedule exists).
+    ``search``: every energy MILP but the construction's, which has its integers fixed by
+    bounds (so a schedule exists: the search and the full MILP).  The market split's
+    outcome is reported as ``no_solution``: nothing of it is a schedule of the cell.  The
+    marker file ``$ROBOCELL_TEST_DIR/PHASE`` is written when such a solve starts.
+    """
+
+    def __init__(self, name: str, phase: str) -> None:
+        super().__init__(name, "GSCIP")
+        self.phase = phase
+
+    def _hard(self, model: LinearModel, hooks: SolveHooks | None) -> bool:
+        if self.phase == "time":
+            return model.name.startswith("time[")
+        return model.name.startswith("energy[") and not (hooks is not None and hooks.bounds)
+
+    def solve(
+        self, model: LinearModel, options: SolveOptions, hooks: SolveHooks | None = None
+    ) -> SolveResult:
+        if not self._hard(model, hooks):
+            return super().solve(model, options, hooks)
+        Path(os.environ["ROBOCELL_TEST_DIR"], self.phase).write_text("yes")
+        interrupt = hooks.interrupt if hooks is not None else None
+        result = super().solve(market_split(), options, SolveHooks(interrupt=interrupt))
+        return SolveResult(SolveStatus.NO_SOLUTION, solver=self.name, message=result.message)
+
+
+class MarkingBackend(MathOptBackend):
+    """SCIP unchanged, which writes ``$ROBOCELL_TEST_DIR/time-N`` when the N-th time MILP
+    starts (to interrupt a given solve of a real cell's time optimum, whatever the
+    machine's speed)."""
+
+    time_solves = 0
+
+    def solve(
+        self, model: LinearModel, options: SolveOptions, hooks: SolveHooks | None = None
+    ) -> SolveResult:
+        if model.name.startswith("time["):
+            MarkingBackend.time_solves += 1
+            Path(os.environ["ROBOCELL_TEST_DIR"], f"time-{self.time_solves}").write_text("yes")
+        return super().solve(model, options, hooks)
+
+
 def run_cli(argv: list[str]) -> None:
-    """``robocell ARGV`` with the ``hard`` and ``hard-cell`` backends registered."""
+    """``robocell ARGV`` with the test backends registered: ``hard``, ``hard-cell``,
+    ``hard-time`` and ``hard-search`` (:class:`HardPhaseBackend`), ``marking``."""
     register_backend("hard", lambda: HardBackend("hard", "GSCIP"))
     register_backend("hard-cell", lambda: HardCellBackend("hard-cell", "GSCIP"))
+    register_backend("hard-time", lambda: HardPhaseBackend("hard-time", "time"))
+    register_backend("hard-search", lambda: HardPhaseBackend("hard-search", "search"))
+    register_backend("marking", lambda: MarkingBackend("marking", "GSCIP"))
     from robocell_cli.cli.app import main
 
     sys.argv = ["robocell", *argv]
