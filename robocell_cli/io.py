@@ -100,13 +100,13 @@ class InputTooLargeError(InputError):
                     None,
                     None,
                     "",
-                    f"{what} {INPUT_LIMIT_PHRASE}, {_size(limit_bytes)}",
+                    f"{what} {INPUT_LIMIT_PHRASE}, {size_text(limit_bytes)}",
                 )
             ]
         )
 
 
-def _size(n_bytes: int) -> str:
+def size_text(n_bytes: int) -> str:
     """``16 MiB (16,777,216 bytes)``, or ``1,000 bytes`` below one MiB."""
     mib = n_bytes / 1024**2
     if n_bytes < 1024**2:

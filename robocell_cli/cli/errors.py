@@ -118,8 +118,9 @@ def messages(exc: RobocellError, file: object | None = None) -> list[str]:
         return str(exc).splitlines()
     if isinstance(exc, EnergyDataError):
         return [f"{where}energy data: {p}" for p in exc.problems]
-    if isinstance(exc, SimulatorError):
-        return [f"{where}simulator: {exc}"]
+    if isinstance(exc, SimulatorError):  # an answer over the input limit says how to raise it
+        lines = f"{where}simulator: {exc}".splitlines()
+        return [with_input_limit_advice(line) for line in lines]
     if isinstance(exc, EstimatorModelError | BackendError) or exc.exit_code == EXIT_BAD_INPUT:
         return str(exc).splitlines()
     if isinstance(exc, EstimatorError):

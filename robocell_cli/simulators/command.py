@@ -2,9 +2,11 @@
 
 This is the bridge a Process Simulate plug-in, or any other simulator, implements.  For
 every request robocell starts the program once, writes one JSON request to its stdin
-(then closes it), and reads one JSON response from its stdout; stderr is captured and
-quoted in error messages.  The protocol, ``robocell-sim/1``, is documented in
-``docs/simulators.md``; ``examples/simulator_example.py`` implements it.
+(then closes it), and reads one JSON response from its stdout (up to the input limit);
+the end of its stderr is kept and quoted in error messages.  The program runs in a process
+group of its own, ended with the request, so nothing it starts lingers.  The protocol,
+``robocell-sim/1``, is documented in ``docs/simulators.md``;
+``examples/simulator_example.py`` implements it.
 
 Requests (every one carries ``"protocol": "robocell-sim/1"`` and the cell as a dict,
 ``Cell.model_dump(mode="json", by_alias=True)``):
@@ -31,15 +33,19 @@ from __future__ import annotations
 import json
 import math
 import os
+import select
+import selectors
 import shlex
 import signal
 import subprocess
+import time
 from collections.abc import Callable
 from typing import Annotated, Any, Literal, TypeVar
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from robocell_cli.cell.model import Cell
+from robocell_cli.io import INPUT_LIMIT_PHRASE, current_input_limit, size_text
 from robocell_cli.schedule import Schedule
 from robocell_cli.simulators.base import (
     Collision,
@@ -58,8 +64,20 @@ DEFAULT_TIMEOUT = 60.0
 _STDERR_LINES = 20
 """How many trailing lines of the program's stderr an error message quotes."""
 
-_KILL_GRACE = 5.0
-"""Seconds to wait for a killed program's pipes to close."""
+_STDERR_KEPT_BYTES = 4096
+"""How much of the end of the program's stderr is kept for error messages, bytes (the rest
+is read and dropped: a program that floods its stderr must not fill robocell's memory)."""
+
+_TERM_GRACE = 1.0
+"""Seconds the program's process group has to end on SIGTERM before SIGKILL."""
+
+_DRAIN_SECONDS = 0.5
+"""How long the pipes are read after the program's group was ended, at most, s."""
+
+_READ_CHUNK = 65536
+_WRITE_CHUNK = select.PIPE_BUF
+"""A write of at most PIPE_BUF bytes to a pipe that ``select`` reports writable does not
+block."""
 
 # -- response models ------------------------------------------------------------------------
 
@@ -336,7 +354,15 @@ class CommandSimulator:
         return answer
 
     def _execute(self, request: str, data: bytes) -> tuple[int, str, str]:
-        """Run the program once with ``data`` on stdin; ``(exit status, stdout, stderr)``."""
+        """Run the program once with ``data`` on stdin; ``(exit status, stdout, stderr)``.
+
+        The program runs in a session of its own (POSIX), and its whole process group is
+        ended when the request ends, however it ends (answered, timed out, refused or
+        interrupted: :func:`_end_group`), so nothing it started lingers.  Its stdout is read
+        up to the input limit (:func:`~robocell_cli.io.current_input_limit`) and only the
+        last :data:`_STDERR_KEPT_BYTES` of its stderr are kept, so a program that floods
+        either cannot exhaust robocell's memory.
+        """
         posix = os.name == "posix"
         try:
             proc = subprocess.Popen(
@@ -350,21 +376,56 @@ class CommandSimulator:
             raise SimulatorError(
                 f"cannot start simulator program `{self.program}`: {exc.strerror or exc}"
             ) from None
+        if not posix:  # no process groups, no select on pipes: the plain exchange
+            return self._communicate(proc, request, data)
+        limit = current_input_limit()
+        exchange = _Exchange(proc, data, limit)
         try:
-            out, err = proc.communicate(data, timeout=self.timeout)
-        except subprocess.TimeoutExpired:
-            late_stderr = self._kill(proc, posix)
+            finished = exchange.run(time.monotonic() + self.timeout)
+        finally:
+            _end_group(proc)
+            exchange.drain_stderr()
+        stderr = exchange.stderr_text()
+        if exchange.stdout_overflow:
+            raise self._invalid(
+                request,
+                [f"response: stdout is {INPUT_LIMIT_PHRASE}, {size_text(limit)}"],
+                stderr,
+            )
+        if not finished:
             raise SimulatorError(
                 "\n".join(
                     [
                         f"simulator program `{self.program}` did not answer request "
                         f"{request!r} within {self.timeout:g} s and was killed",
-                        *_stderr_lines(late_stderr),
+                        *_stderr_lines(stderr),
+                    ]
+                )
+            )
+        assert proc.returncode is not None  # reaped by _end_group
+        return proc.returncode, exchange.stdout.decode("utf-8", errors="replace"), stderr
+
+    def _communicate(
+        self, proc: subprocess.Popen[bytes], request: str, data: bytes
+    ) -> tuple[int, str, str]:
+        """The exchange where there are no process groups (Windows): unbounded reads."""
+        try:
+            out, err = proc.communicate(data, timeout=self.timeout)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            _, late = proc.communicate()
+            raise SimulatorError(
+                "\n".join(
+                    [
+                        f"simulator program `{self.program}` did not answer request "
+                        f"{request!r} within {self.timeout:g} s and was killed",
+                        *_stderr_lines(late.decode("utf-8", errors="replace")),
                     ]
                 )
             ) from None
         except BaseException:
-            self._kill(proc, posix)
+            proc.kill()
+            proc.wait()
             raise
         return (
             proc.returncode,
@@ -372,32 +433,181 @@ class CommandSimulator:
             err.decode("utf-8", errors="replace"),
         )
 
-    @staticmethod
-    def _kill(proc: subprocess.Popen[bytes], posix: bool) -> str:
-        """Kill the program (its whole process group on POSIX), reap it, return its stderr."""
-        if posix:
-            try:
-                os.killpg(proc.pid, signal.SIGKILL)
-            except (ProcessLookupError, PermissionError):
-                proc.kill()
-        else:
-            proc.kill()
-        err = b""
-        try:
-            _, err = proc.communicate(timeout=_KILL_GRACE)
-        except subprocess.TimeoutExpired:
-            # something outside the group holds the pipes open; stop reading, still reap
-            for stream in (proc.stdin, proc.stdout, proc.stderr):
-                if stream is not None:
-                    stream.close()
-        proc.wait()
-        return (err or b"").decode("utf-8", errors="replace")
-
     def _invalid(self, request: str, problems: list[str], stderr: str = "") -> SimulatorError:
         """The error for a response that is not what ``request`` asks for."""
         head = f"simulator program `{self.program}` gave an invalid response to {request!r}:"
         lines = [head, *(f"  {p}" for p in problems), *_stderr_lines(stderr)]
         return SimulatorError("\n".join(lines))
+
+
+# -- the exchange with one program ----------------------------------------------------------
+
+
+class _Exchange:
+    """The pipes of one program run: the request written, stdout read up to ``limit``
+    bytes, the tail of stderr kept (POSIX: ``select`` on the pipes)."""
+
+    def __init__(self, proc: subprocess.Popen[bytes], data: bytes, limit: int) -> None:
+        assert proc.stdin is not None and proc.stdout is not None and proc.stderr is not None
+        self.proc = proc
+        self.limit = limit
+        self.stdout = bytearray()
+        self.stdout_overflow = False
+        self._stderr = bytearray()
+        self._stderr_cut = False
+        self._pending = memoryview(data)
+        self._selector = selectors.DefaultSelector()
+        if data:
+            self._selector.register(proc.stdin, selectors.EVENT_WRITE)
+        else:
+            proc.stdin.close()
+        self._selector.register(proc.stdout, selectors.EVENT_READ)
+        self._selector.register(proc.stderr, selectors.EVENT_READ)
+
+    def run(self, deadline: float) -> bool:
+        """Exchange until the program has exited and its pipes are drained, or stdout
+        overflows; ``False`` if ``deadline`` (:func:`time.monotonic`) came first.
+
+        A child the program left running may hold the pipes open: once the program itself
+        has exited, what is already in them is read and the exchange ends.
+        """
+        while self._selector.get_map():
+            exited = _has_exited(self.proc)
+            now = time.monotonic()
+            if now >= deadline:
+                return False
+            events = self._selector.select(0.0 if exited else min(deadline - now, 0.05))
+            if exited and not events:
+                return True
+            for key, _ in events:
+                self._handle(key)
+            if self.stdout_overflow:
+                return True
+        return True
+
+    def drain_stderr(self) -> None:
+        """Read what is left in the pipes without waiting (the program is gone by now: its
+        last words on stderr, e.g. after a timeout), for at most :data:`_DRAIN_SECONDS`."""
+        until = time.monotonic() + _DRAIN_SECONDS
+        while self._selector.get_map() and time.monotonic() < until:
+            events = self._selector.select(0.0)
+            if not events:
+                break
+            for key, _ in events:
+                self._handle(key)
+        self._selector.close()
+        for stream in (self.proc.stdin, self.proc.stdout, self.proc.stderr):
+            if stream is not None and not stream.closed:
+                stream.close()
+
+    def stderr_text(self) -> str:
+        """The kept tail of stderr; a line cut by the tail is left out."""
+        text = self._stderr.decode("utf-8", errors="replace")
+        if self._stderr_cut:
+            text = text.partition("\n")[2]
+        return text
+
+    def _handle(self, key: selectors.SelectorKey) -> None:
+        if key.fileobj is self.proc.stdin:
+            try:
+                written = os.write(key.fd, self._pending[:_WRITE_CHUNK])
+            except BrokenPipeError:  # the program stopped reading: its answer decides
+                written = len(self._pending)
+            self._pending = self._pending[written:]
+            if not self._pending:
+                self._selector.unregister(key.fileobj)
+                key.fileobj.close()
+            return
+        self._read(key)
+
+    def _read(self, key: selectors.SelectorKey) -> None:
+        chunk = os.read(key.fd, _READ_CHUNK)
+        if not chunk:
+            self._selector.unregister(key.fileobj)
+            return
+        if key.fileobj is self.proc.stdout:
+            self.stdout += chunk
+            if len(self.stdout) > self.limit:
+                self.stdout_overflow = True
+                del self.stdout[self.limit :]
+            return
+        self._stderr += chunk
+        if len(self._stderr) > 2 * _STDERR_KEPT_BYTES:  # trimmed now and then, not per read
+            del self._stderr[:-_STDERR_KEPT_BYTES]
+            self._stderr_cut = True
+
+
+def _has_exited(proc: subprocess.Popen[bytes]) -> bool:
+    """Whether the program has exited, without reaping it: while it is a zombie its pid,
+    which is its process group's id, cannot be reused, so the group can still be
+    signalled safely."""
+    if proc.returncode is not None:
+        return True
+    waitid = getattr(os, "waitid", None)
+    if waitid is None:  # macOS: reaped here; Linux keeps a pid that is a group's id unused
+        return proc.poll() is not None
+    try:
+        return waitid(os.P_PID, proc.pid, os.WEXITED | os.WNOHANG | os.WNOWAIT) is not None
+    except ChildProcessError:
+        return True
+
+
+def _signal_group(pgid: int, signum: int) -> bool:
+    """Send ``signum`` to process group ``pgid``; ``False`` if the group is gone."""
+    try:
+        os.killpg(pgid, signum)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # a member changed its user: the rest still get it
+        return True
+    return True
+
+
+def _group_alive(pgid: int) -> bool:
+    """Whether process group ``pgid`` has a member that has not exited.
+
+    A member that exited after its parent stays a zombie until init reaps it (in some
+    containers never), and ``killpg(pgid, 0)`` still finds it; where ``/proc`` shows the
+    members' states, zombies do not count.
+    """
+    if not _signal_group(pgid, 0):
+        return False
+    if not os.path.exists("/proc/self/stat"):
+        return True
+    for entry in os.scandir("/proc"):
+        if not entry.name.isdigit():
+            continue
+        try:
+            with open(os.path.join(entry.path, "stat")) as stat:
+                # "pid (comm) state ppid pgrp ...": comm may hold spaces and parentheses
+                fields = stat.read().rpartition(")")[2].split()
+        except OSError:  # ended meanwhile
+            continue
+        if len(fields) > 2 and int(fields[2]) == pgid and fields[0] not in ("Z", "X"):
+            return True
+    return False
+
+
+def _end_group(proc: subprocess.Popen[bytes]) -> None:
+    """End the program's process group: SIGTERM, then SIGKILL after :data:`_TERM_GRACE`
+    s to whatever is left; the program itself is reaped.  A second interrupt meanwhile
+    goes straight to SIGKILL."""
+    pgid = proc.pid  # the program leads its own session and group (start_new_session)
+    try:
+        if _signal_group(pgid, signal.SIGTERM):
+            deadline = time.monotonic() + _TERM_GRACE
+            while time.monotonic() < deadline:
+                # the group is gone once the program is reaped and no member is left
+                if proc.poll() is not None and not _group_alive(pgid):
+                    return
+                time.sleep(0.01)
+            _signal_group(pgid, signal.SIGKILL)
+    except BaseException:
+        _signal_group(pgid, signal.SIGKILL)
+        proc.wait()
+        raise
+    finally:
+        proc.wait()
 
 
 # -- helpers --------------------------------------------------------------------------------

@@ -39,6 +39,21 @@ time.sleep(600)
 """A simulator program that records its pid (and its parent's) and never answers."""
 
 
+PARENT_SIMULATOR = """\
+import os, subprocess, sys, time
+from pathlib import Path
+directory = Path(sys.argv[1])
+child = subprocess.Popen(
+    ["sleep", "666"], stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+    stderr=subprocess.DEVNULL,
+)
+(directory / f"child-{os.getpid()}.pid").write_text(f"{child.pid}")
+time.sleep(600)
+"""
+"""A simulator program that starts a child detached from its pipes (``sleep 666``),
+records the child's pid and never answers."""
+
+
 class HardBackend(MathOptBackend):
     """SCIP given a market split problem instead of the cell's MILP: it never finishes.
 

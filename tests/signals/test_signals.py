@@ -29,7 +29,7 @@ from robocell_cli.milp.backends import (
 from robocell_cli.milp.result import SolveStatus
 from tests.conftest import ROOT
 from tests.milp.hard import market_split
-from tests.signals.helpers import INTERRUPT_EXITS, SLEEPY_SIMULATOR
+from tests.signals.helpers import INTERRUPT_EXITS, PARENT_SIMULATOR, SLEEPY_SIMULATOR
 
 pytestmark = pytest.mark.skipif(os.name != "posix", reason="POSIX signals")
 
@@ -187,6 +187,40 @@ def test_sigterm_to_optimise_ends_the_command_simulator_program(tmp_path: Path) 
     assert proc.returncode == 143, stderr
     assert stderr.splitlines() == ["error: interrupted by SIGTERM"]
     _wait_for(lambda: not _alive(sim), END_TIMEOUT_S, f"simulator program {sim} to end")
+
+
+@pytest.mark.parametrize(("signum", "code", "line"), INTERRUPT_EXITS)
+def test_a_signal_to_optimise_ends_the_simulator_programs_children(
+    tmp_path: Path, signum: int, code: int, line: str
+) -> None:
+    """The simulator program's own child (``sleep 666``, not on its pipes) ends too: the
+    program's whole process group is ended when robocell is interrupted."""
+    (tmp_path / "parent.py").write_text(PARENT_SIMULATOR)
+    program = f"{sys.executable} {tmp_path / 'parent.py'} {tmp_path}"
+    proc = _cli(
+        tmp_path,
+        "optimise",
+        str(ROOT / "cells" / "figure-2-1.yaml"),
+        "--simulator",
+        "command",
+        "-S",
+        f"program={program}",
+        "-S",
+        "timeout=600",
+    )
+    child = None
+    try:
+        _wait_for(lambda: _pids(tmp_path, "child"), START_TIMEOUT_S, "the program's child")
+        (child,) = _pids(tmp_path, "child")
+        proc.send_signal(signum)
+        _, stderr = proc.communicate(timeout=END_TIMEOUT_S)
+        assert proc.returncode == code, stderr
+        assert stderr.splitlines() == [line]
+        _wait_for(lambda: not _alive(child), END_TIMEOUT_S, f"the program's child {child} to end")
+    finally:
+        proc.kill()
+        if child is not None and _alive(child):  # a failure must not leave it behind
+            os.kill(child, signal.SIGKILL)
 
 
 @pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGINT])
