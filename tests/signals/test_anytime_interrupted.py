@@ -45,7 +45,8 @@ def _interrupt_anytime(
     tmp_path: Path, backend: str, signum: int, *extra: str
 ) -> tuple[int, str, str, float]:
     """Run ``optimise FIGURE --anytime --solver BACKEND EXTRA``, send ``signum`` once the
-    backend's phase has begun; (exit code, stdout, stderr, seconds from signal to exit)."""
+    backend's phase has begun; (exit code, stdout, stderr without its progress lines,
+    seconds from signal to exit)."""
     phase = backend.removeprefix("hard-")
     proc = _cli(
         tmp_path,
@@ -66,23 +67,35 @@ def _interrupt_anytime(
         took = time.monotonic() - sent
     finally:
         proc.kill()
-    return proc.returncode, stdout, stderr, took
+    # the progress lines a log gets every few seconds (stderr is no terminal here) are not
+    # what these tests are about
+    said = "".join(f"{line}\n" for line in stderr.splitlines() if not line.startswith("[figure"))
+    return proc.returncode, stdout, said, took
+
+
+def _interrupt_leaving_out(
+    tmp_path: Path, backend: str, signum: int, code: int, *extra: str
+) -> list[str]:
+    """:func:`_interrupt_anytime` with ``--out`` over a previous result: the exit code is
+    ``code``, nothing is on stdout, ``--out`` keeps the previous result and the stop took
+    less than :data:`STOP_BOUND_S`; the lines on stderr."""
+    out = tmp_path / "out.json"
+    out.write_text(PREVIOUS)
+    returncode, stdout, stderr, took = _interrupt_anytime(
+        tmp_path, backend, signum, *extra, "--out", str(out)
+    )
+    assert returncode == code, stderr
+    assert stdout == ""
+    assert out.read_text() == PREVIOUS
+    assert took < STOP_BOUND_S, took
+    return stderr.splitlines()
 
 
 @pytest.mark.parametrize(("signum", "code", "line"), INTERRUPT_EXITS)
 def test_a_signal_in_the_time_optimum_stops_at_once_and_leaves_out_untouched(
     tmp_path: Path, signum: int, code: int, line: str
 ) -> None:
-    out = tmp_path / "out.json"
-    out.write_text(PREVIOUS)
-    returncode, stdout, stderr, took = _interrupt_anytime(
-        tmp_path, "hard-time", signum, "--out", str(out)
-    )
-    assert returncode == code, stderr
-    assert stderr.splitlines() == [line]
-    assert stdout == ""
-    assert out.read_text() == PREVIOUS
-    assert took < STOP_BOUND_S, took
+    assert _interrupt_leaving_out(tmp_path, "hard-time", signum, code) == [line]
 
 
 @pytest.mark.parametrize(("signum", "code", "line"), INTERRUPT_EXITS)
@@ -90,19 +103,13 @@ def test_keep_interrupted_in_the_time_optimum_writes_nothing_and_says_so(
     tmp_path: Path, signum: int, code: int, line: str
 ) -> None:
     """No schedule exists before the time optimum: nothing to keep, and no claim of one."""
-    out = tmp_path / "out.json"
-    out.write_text(PREVIOUS)
-    returncode, stdout, stderr, took = _interrupt_anytime(
-        tmp_path, "hard-time", signum, "--keep-interrupted", "--out", str(out), "--json"
+    said = _interrupt_leaving_out(
+        tmp_path, "hard-time", signum, code, "--keep-interrupted", "--json"
     )
-    assert returncode == code, stderr
-    assert stderr.splitlines() == [
+    assert said == [
         "stopped: interrupted before any schedule that passes the checker: nothing written",
         line,
     ]
-    assert stdout == ""
-    assert out.read_text() == PREVIOUS
-    assert took < STOP_BOUND_S, took
 
 
 @pytest.mark.parametrize(("signum", "code", "line"), INTERRUPT_EXITS)
@@ -111,16 +118,8 @@ def test_a_signal_in_the_search_with_cycle_exits_130_or_143_and_leaves_out_untou
 ) -> None:
     """With ``--cycle`` the run is past its first schedule (the search): Ctrl-C exited 0
     and wrote the best schedule before, SIGTERM 143 without writing it."""
-    out = tmp_path / "out.json"
-    out.write_text(PREVIOUS)
-    returncode, stdout, stderr, took = _interrupt_anytime(
-        tmp_path, "hard-search", signum, "--cycle", "14", "--out", str(out)
-    )
-    assert returncode == code, stderr
-    assert stderr.splitlines() == [line]
-    assert stdout == ""
-    assert out.read_text() == PREVIOUS
-    assert took < STOP_BOUND_S, took
+    said = _interrupt_leaving_out(tmp_path, "hard-search", signum, code, "--cycle", "14")
+    assert said == [line]
 
 
 @pytest.mark.parametrize(("signum", "code", "line"), INTERRUPT_EXITS)
@@ -195,7 +194,8 @@ def test_a_signal_in_the_time_optimum_of_a_generated_12_robot_cell_stops_at_once
     finally:
         proc.kill()
     assert proc.returncode == code, stderr
-    assert stderr.splitlines() == [line]
+    said = [text for text in stderr.splitlines() if not text.startswith("[generated")]
+    assert said == [line]  # progress lines aside
     assert stdout == ""
     assert out.read_text() == PREVIOUS
     assert took < STOP_BOUND_S, took
