@@ -204,9 +204,11 @@ class ProgressLines:
             if self._last is not None and now - self._last < self._every:
                 return
             self._last = now
-            # plain text, without rich: the line as it is, and no rich to import for it
-            sys.stderr.write(line + "\n")
-            sys.stderr.flush()
+            # plain text, without rich: the line as it is, and no rich to import for it;
+            # to the real stderr also from inside a solve, whose output is silenced
+            from robocell_cli.milp.backends import write_stderr
+
+            write_stderr(line + "\n")
 
 
 def echo_json(text: str) -> None:

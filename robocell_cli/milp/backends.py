@@ -201,6 +201,27 @@ def silenced_output() -> Iterator[None]:
                 _saved_fds.clear()
 
 
+def write_stderr(text: str) -> None:
+    """Write ``text`` to standard error, even while :func:`silenced_output` points
+    descriptor 2 at ``/dev/null`` (a progress line reported from inside a solve goes to
+    the saved descriptor, the real stderr).
+
+    Where ``sys.stderr`` is not descriptor 2 (a test's captured stream) it is written as
+    usual.
+    """
+    with _silence_lock:
+        try:
+            real = sys.stderr.fileno() == 2
+        except (AttributeError, OSError, ValueError):
+            real = False
+        if real and _saved_fds:
+            sys.stderr.flush()
+            os.write(_saved_fds[1], text.encode(sys.stderr.encoding or "utf-8", "replace"))
+            return
+    sys.stderr.write(text)
+    sys.stderr.flush()
+
+
 def _run_interruptibly(
     solve: Callable[[Any], Any], interrupter: Any
 ) -> tuple[Any, BaseException | None]:

@@ -30,9 +30,10 @@ def test_a_log_gets_plain_progress_lines(tmp_path: Path) -> None:
     assert lines, result.stderr
     assert lines[0].startswith("[figure-2-1] time MILP: ")  # the first line at once
     assert "\x1b" not in result.stderr and "\r" not in result.stderr  # no live display
-    # every line when the interval is 0: one per MILP of the loop
+    # every line when the interval is 0: one per MILP of the loop (and the lines a solve
+    # says of its incumbent and bound on the way, tests/solve/test_milp_progress.py)
     every = runner.invoke(app, ["optimise", FIGURE], env={PROGRESS_SECONDS_VARIABLE: "0"})
-    milps = [line for line in _progress(every.stderr) if " MILP: " in line]
+    milps = [line for line in _progress(every.stderr) if "collision(s)" in line]
     assert len(milps) == len(json.loads(out.read_text())["iterations"])
 
 
