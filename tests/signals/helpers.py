@@ -60,9 +60,14 @@ class HardBackend(MathOptBackend):
     It writes ``solving`` into ``$ROBOCELL_TEST_DIR`` when the solve starts.
     """
 
-    def solve(self, model: LinearModel, options: SolveOptions) -> SolveResult:
+    def solve(
+        self, model: LinearModel, options: SolveOptions, hooks: SolveHooks | None = None
+    ) -> SolveResult:
+        # the hooks are the cell's (its progress report, its interrupt): the market split
+        # keeps only the interrupt, which is what stops it
         Path(os.environ["ROBOCELL_TEST_DIR"], "solving").write_text("yes")
-        return super().solve(market_split(), options)
+        stop = SolveHooks(interrupt=hooks.interrupt) if hooks is not None else None
+        return super().solve(market_split(), options, stop)
 
 
 class HardCellBackend(MathOptBackend):
