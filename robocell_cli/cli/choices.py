@@ -16,16 +16,24 @@ import typer
 
 from robocell_cli.milp.backends import backend_names
 from robocell_cli.simulators import available
-from robocell_cli.solve.options import CutsMode, EnergyChoice, Objective
+from robocell_cli.solve.options import (
+    CutsMode,
+    EnergyChoice,
+    ExperimentEnergy,
+    Objective,
+    TimeBaseline,
+)
 
 __all__ = [
     "CutsMode",
     "EnergyChoice",
+    "ExperimentEnergy",
     "Objective",
     "SimulatorChoice",
     "SimulatorName",
     "SolverChoice",
     "SolverName",
+    "TimeBaseline",
     "TimeLimit",
 ]
 

@@ -10,12 +10,17 @@ from typing import Annotated, Any
 
 import typer
 
-from robocell_cli.cli.choices import SimulatorName, SolverName, TimeLimit
+from robocell_cli.cli.choices import (
+    ExperimentEnergy,
+    SimulatorName,
+    SolverName,
+    TimeBaseline,
+    TimeLimit,
+)
 from robocell_cli.cli.common import (
     JsonFlag,
     SimulatorOptions,
     StudyQuiet,
-    UsageError,
     check_outputs,
     echo_json,
     handles_errors,
@@ -63,10 +68,11 @@ def experiment(
     cells: Annotated[list[Path], typer.Argument(help="Cell files (YAML).", show_default=False)],
     relax: Annotated[float, typer.Option("--relax", help="Relaxed cycle time, % longer.")] = 15.0,
     energy: Annotated[
-        str, typer.Option("--energy", help="Variants: measured, or measured+estimator.")
+        ExperimentEnergy,
+        typer.Option("--energy", help="Variants: measured, or measured+estimator."),
     ] = "measured",
     baseline: Annotated[
-        str,
+        TimeBaseline,
         typer.Option(
             "--baseline",
             help="Time-optimal schedule taken as T: fastest-earliest (fastest movements, "
@@ -96,10 +102,6 @@ def experiment(
     from robocell_cli.solve.options import check_relax
 
     check_relax(relax)
-    if energy not in ("measured", "measured+estimator"):
-        raise UsageError(f"--energy must be measured or measured+estimator, got {energy!r}")
-    if baseline not in ("fastest-earliest", "solver-first"):
-        raise UsageError(f"--baseline must be fastest-earliest or solver-first, got {baseline!r}")
     from robocell_cli import api
     from robocell_cli.cell.load import load_cell
     from robocell_cli.io import check_output_files, write_files
@@ -128,7 +130,7 @@ def experiment(
                     relax,
                     energy == "measured+estimator",
                     options,
-                    baseline=baseline,  # type: ignore[arg-type]  # checked above
+                    baseline=baseline,
                 )
             )
     docs = [r.to_dict() for r in results]

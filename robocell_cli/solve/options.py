@@ -22,6 +22,10 @@ Objective = Literal["energy", "time"]
 CutsMode = Literal["lazy", "all"]
 EnergyChoice = Literal["auto", "measured", "estimator"]
 EnergySourceName = Literal["measured", "estimator"]
+TimeBaseline = Literal["fastest-earliest", "solver-first"]
+"""Which time-optimal schedule the thesis's protocol takes as T (studies/experiment.py)."""
+ExperimentEnergy = Literal["measured", "measured+estimator"]
+"""The energy variants of the thesis's protocol: measured profiles, or also the estimator's."""
 
 OBJECTIVES = ("energy", "time")
 CUTS_MODES = ("lazy", "all")

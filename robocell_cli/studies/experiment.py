@@ -21,7 +21,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field, replace
-from typing import Any, Literal
+from typing import Any
 
 from robocell_cli import api
 from robocell_cli.cell.graph import build_graph
@@ -30,11 +30,9 @@ from robocell_cli.output.tables import markdown_records
 from robocell_cli.simulators.base import Simulator
 from robocell_cli.solve.loop import complete_measurements, interpolate_speeds
 from robocell_cli.solve.optimise import full_speed_baseline, optimise_time, relaxed
-from robocell_cli.solve.options import EnergyChoice, OptimiseOptions
+from robocell_cli.solve.options import EnergyChoice, OptimiseOptions, TimeBaseline
 from robocell_cli.solve.result import Result, StopReason
 
-TimeBaseline = Literal["fastest-earliest", "solver-first"]
-"""Which time-optimal schedule the protocol takes as T (see the module docstring)."""
 TIME_BASELINES: tuple[TimeBaseline, ...] = ("fastest-earliest", "solver-first")
 
 

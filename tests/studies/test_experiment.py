@@ -115,7 +115,17 @@ def test_unknown_baseline_is_refused() -> None:
     with pytest.raises(ValueError, match="baseline must be one of"):
         run_experiment(cell, ReplaySimulator(), baseline="latest")  # type: ignore[arg-type]
     bad = CliRunner().invoke(
-        app, ["experiment", str(example("figure-2-1")), "--baseline", "latest"]
+        app,
+        ["experiment", str(example("figure-2-1")), "--baseline", "latest"],
+        env={"COLUMNS": "300"},
     )
     assert bad.exit_code == 2
-    assert "--baseline must be fastest-earliest or solver-first" in bad.output
+    text = " ".join(bad.output.split())
+    assert "'latest' is not one of 'fastest-earliest', 'solver-first'" in text
+    energy = CliRunner().invoke(
+        app,
+        ["experiment", str(example("figure-2-1")), "--energy", "estimator"],
+        env={"COLUMNS": "300"},
+    )
+    assert energy.exit_code == 2
+    assert "is not one of 'measured', 'measured+estimator'" in " ".join(energy.output.split())
