@@ -12,6 +12,8 @@ shows it colliding.  ``cuts="all"`` adds every declared zone up front, for compa
 
 from __future__ import annotations
 
+import math
+import time
 from collections.abc import Callable, Iterable
 from dataclasses import replace
 from typing import Literal
@@ -547,6 +549,50 @@ def refine_energy(
     return replace(best, iterations=tuple(history), notes=(*best.notes, note))
 
 
+MILP_PROGRESS_SECONDS = 1.0
+"""Least time between two progress lines of one MILP solve, s (SCIP reports every change
+of its incumbent or bound, hundreds a second at times)."""
+
+
+def milp_progress(
+    objective: Literal["time", "energy"],
+    say: ProgressCallback,
+    clock: Callable[[], float] = time.monotonic,
+) -> Callable[[float, float], None]:
+    """A MILP solve's progress hook that says its incumbent, bound and gap: the cycle time
+    for the time MILP (from tau = 1/omega), the energy for the energy MILP; at most every
+    :data:`MILP_PROGRESS_SECONDS` (the first at once)."""
+    last: list[float] = []
+
+    def report(best: float, bound: float) -> None:
+        now = clock()
+        if last and now - last[0] < MILP_PROGRESS_SECONDS:
+            return
+        last[:] = [now]
+        say(milp_progress_text(objective, best, bound))
+
+    return report
+
+
+def milp_progress_text(objective: Literal["time", "energy"], best: float, bound: float) -> str:
+    """``energy MILP: best 58,311.8 J, bound 58,000.0 J, gap 0.54 %`` (or for the time
+    MILP its cycle times, s); ``-`` for what is not known yet (NaN)."""
+    if objective == "time":  # the MILP maximises tau = 1/omega
+        cycle = 1.0 / best if math.isfinite(best) and best > 0 else math.nan
+        shortest = 1.0 / bound if math.isfinite(bound) and bound > 0 else math.nan
+        gap = (cycle - shortest) / cycle if math.isfinite(cycle + shortest) else math.nan
+        shown = [("cycle", cycle, "s", ".4f"), ("bound", shortest, "s", ".4f")]
+    else:
+        gap = (best - bound) / abs(best) if math.isfinite(best + bound) and best else math.nan
+        shown = [("best", best, "J", ",.1f"), ("bound", bound, "J", ",.1f")]
+    parts = [
+        f"{name} {value:{fmt}} {unit}" if math.isfinite(value) else f"{name} -"
+        for name, value, unit, fmt in shown
+    ]
+    parts.append(f"gap {100.0 * gap:.2f} %" if math.isfinite(gap) else "gap -")
+    return f"{objective} MILP: " + ", ".join(parts)
+
+
 def _tolerance_margin(margin: float) -> float:
     """The next relative lengthening of a derived cycle time: 1e-6, 1e-5, ... 1e-3.
 
@@ -586,11 +632,18 @@ def _loop(
         )
 
     for _ in range(max_iterations):
+        # every solve has its progress hook, watched or not: SCIP with a node callback can
+        # differ in the last bits from SCIP without one, and a run must not depend on -q
+        report = milp_progress(objective, say)
         if objective == "time":
-            outcome = optimise_time(graph, resolutions, solver, options, energy=energy)
+            outcome = optimise_time(
+                graph, resolutions, solver, options, energy=energy, progress=report
+            )
         else:
             assert cycle is not None
-            outcome = optimise_energy(graph, cycle, resolutions, solver, options, energy)
+            outcome = optimise_energy(
+                graph, cycle, resolutions, solver, options, energy, progress=report
+            )
         milp_objective = outcome.solve.objective if outcome.status.has_solution else None
         if outcome.schedule is None:
             history.append(

@@ -23,6 +23,7 @@ from robocell_cli.milp.backends import (
     Backend,
     Interrupt,
     MathOptBackend,
+    ProgressHook,
     SolveHooks,
     SolveInterrupted,
     SolveOptions,
@@ -65,16 +66,20 @@ def _solve(
     graph: CellGraph,
     finish: Callable[[SolveResult], Result],
     interrupt: Interrupt | None = None,
+    on_progress: ProgressHook | None = None,
 ) -> SolveResult:
     """``backend.solve(model, options)``; on an interrupt, :class:`InterruptedWithBest` with
     ``finish`` of the best solution so far.
 
     ``interrupt`` (a MathOpt backend's hook) stops the solve from another thread: it then
     returns its best solution so far (status ``feasible`` or ``no_solution``), no exception.
+    ``on_progress`` is called with (best objective, best bound) as they change (SCIP).
     """
     try:
-        if interrupt is not None and isinstance(backend, MathOptBackend):
-            return backend.solve(model, options, SolveHooks(interrupt=interrupt))
+        hooked = interrupt is not None or on_progress is not None
+        if hooked and isinstance(backend, MathOptBackend):
+            hooks = SolveHooks(interrupt=interrupt, on_progress=on_progress)
+            return backend.solve(model, options, hooks)
         return backend.solve(model, options)
     except SolveInterrupted as exc:
         if isinstance(exc, InterruptedWithBest):
@@ -123,6 +128,7 @@ def optimise_time(
     fastest_movements: bool = True,
     energy: EnergyModel | None = None,
     interrupt: Interrupt | None = None,
+    progress: ProgressHook | None = None,
 ) -> Result:
     """Minimise the cycle time (thesis 3.1) respecting ``resolutions``.
 
@@ -135,6 +141,7 @@ def optimise_time(
     The schedule's energies are evaluated with ``energy`` (default: the cell's measured
     profiles where it has them).  ``interrupt`` stops both solves from another thread (the
     anytime solve's Ctrl-C): the result is then the first solve's best so far, not optimal.
+    ``progress`` gets the first solve's (best tau, bound on tau), tau = 1/omega in 1/s.
     """
     resolutions = tuple(resolutions)
     built = build_time_milp(graph, resolutions)
@@ -146,7 +153,7 @@ def optimise_time(
     def finish(result: SolveResult) -> Result:
         return _finish(built, graph, result, energy, resolutions, None)
 
-    result = _solve(backend, built.model, options, graph, finish, interrupt)
+    result = _solve(backend, built.model, options, graph, finish, interrupt, progress)
     stopped = interrupt is not None and interrupt.is_set
     if fastest_movements and result.status == SolveStatus.OPTIMAL and not stopped:
         second = _fastest_at_optimum(built, result, backend, options, graph, finish, interrupt)
@@ -253,9 +260,10 @@ def optimise_energy(
     solver: str = DEFAULT_BACKEND,
     options: SolveOptions | None = None,
     energy: EnergyModel | None = None,
+    progress: ProgressHook | None = None,
 ) -> Result:
     """Minimise the energy per cycle at ``cycle_time`` s (thesis 3.2) with ``energy``
-    (default: the cell's measured profiles).
+    (default: the cell's measured profiles); ``progress`` gets (best energy, bound), J.
 
     When the cycle time is infeasible, :attr:`Result.shortest_cycle` carries the shortest
     cycle time the time MILP with the same resolutions found, and
@@ -287,7 +295,7 @@ def optimise_energy(
     def finish(result: SolveResult) -> Result:
         return _finish(built, graph, result, energy, resolutions, cycle_time)
 
-    result = _solve(get_backend(solver), built.model, options, graph, finish)
+    result = _solve(get_backend(solver), built.model, options, graph, finish, None, progress)
     outcome = finish(result)
     if result.status == SolveStatus.INFEASIBLE:
         fastest = optimise_time(graph, resolutions, solver, options, energy=energy)
