@@ -159,14 +159,12 @@ def test_optimise_interrupted_exits_with_one_line_and_leaves_out_untouched(
     assert took < 5.0, took  # 1 s stated; margin for a loaded machine
 
 
-def _pids(directory: Path, prefix: str) -> list[int]:
-    return [int(p.read_text().split()[0]) for p in directory.glob(f"{prefix}-*.pid")]
-
-
-def test_sigterm_to_optimise_ends_the_command_simulator_program(tmp_path: Path) -> None:
-    (tmp_path / "sleepy.py").write_text(SLEEPY_SIMULATOR)
-    program = f"{sys.executable} {tmp_path / 'sleepy.py'} {tmp_path}"
-    proc = _cli(
+def _optimise_with_program(tmp_path: Path, name: str, script: str) -> subprocess.Popen[str]:
+    """``optimise figure-2-1`` with the command simulator running ``script`` (written to
+    ``tmp_path/name``, given ``tmp_path`` as its argument), not waited for."""
+    (tmp_path / name).write_text(script)
+    program = f"{sys.executable} {tmp_path / name} {tmp_path}"
+    return _cli(
         tmp_path,
         "optimise",
         str(ROOT / "cells" / "figure-2-1.yaml"),
@@ -177,6 +175,14 @@ def test_sigterm_to_optimise_ends_the_command_simulator_program(tmp_path: Path) 
         "-S",
         "timeout=600",
     )
+
+
+def _pids(directory: Path, prefix: str) -> list[int]:
+    return [int(p.read_text().split()[0]) for p in directory.glob(f"{prefix}-*.pid")]
+
+
+def test_sigterm_to_optimise_ends_the_command_simulator_program(tmp_path: Path) -> None:
+    proc = _optimise_with_program(tmp_path, "sleepy.py", SLEEPY_SIMULATOR)
     try:
         _wait_for(lambda: _pids(tmp_path, "sim"), START_TIMEOUT_S, "the simulator program")
         (sim,) = _pids(tmp_path, "sim")
@@ -195,19 +201,7 @@ def test_a_signal_to_optimise_ends_the_simulator_programs_children(
 ) -> None:
     """The simulator program's own child (``sleep 666``, not on its pipes) ends too: the
     program's whole process group is ended when robocell is interrupted."""
-    (tmp_path / "parent.py").write_text(PARENT_SIMULATOR)
-    program = f"{sys.executable} {tmp_path / 'parent.py'} {tmp_path}"
-    proc = _cli(
-        tmp_path,
-        "optimise",
-        str(ROOT / "cells" / "figure-2-1.yaml"),
-        "--simulator",
-        "command",
-        "-S",
-        f"program={program}",
-        "-S",
-        "timeout=600",
-    )
+    proc = _optimise_with_program(tmp_path, "parent.py", PARENT_SIMULATOR)
     child = None
     try:
         _wait_for(lambda: _pids(tmp_path, "child"), START_TIMEOUT_S, "the program's child")
