@@ -565,18 +565,32 @@ def _model_proto(model: LinearModel, bounds: dict[int, tuple[float, float]]) -> 
     row_ids: list[int] = []
     column_ids: list[int] = []
     coefficients: list[float] = []
+    energy_rows: list[int] = []
+    energy_terms: list[int] = []  # positions in ``coefficients`` of the energy rows' terms
     for r, c in enumerate(model.constraints):
         # the matrix is row-major with ascending columns within a row
         terms = sorted((i, k) for i, k in c.terms.items() if k)
-        if energy and any(i in energy for i, _ in terms):
-            lower_rows[r], upper_rows[r] = solver_numbers([c.lb, c.ub])
-            terms = list(
-                zip([i for i, _ in terms], solver_numbers([k for _, k in terms]), strict=True)
-            )
+        held = bool(energy) and any(i in energy for i, _ in terms)
+        if held:
+            energy_rows.append(r)
         for i, k in terms:
+            if held:
+                energy_terms.append(len(coefficients))
             row_ids.append(r)
             column_ids.append(i)
             coefficients.append(k)
+    # the energy data rounded in one pass (one call per row cost 10 us a row)
+    for r, lb, ub in zip(
+        energy_rows,
+        solver_numbers([lower_rows[r] for r in energy_rows]),
+        solver_numbers([upper_rows[r] for r in energy_rows]),
+        strict=True,
+    ):
+        lower_rows[r], upper_rows[r] = lb, ub
+    for at, k in zip(
+        energy_terms, solver_numbers([coefficients[at] for at in energy_terms]), strict=True
+    ):
+        coefficients[at] = k
     rows.lower_bounds.extend(lower_rows)
     rows.upper_bounds.extend(upper_rows)
     rows.names.extend([c.name for c in model.constraints])
