@@ -20,7 +20,7 @@ from typing import Annotated, Any
 
 import typer
 from typer import _click  # the click typer runs on (typer vendors it)
-from typer.core import TyperGroup, TyperOption
+from typer.core import TyperArgument, TyperGroup, TyperOption
 from typer.main import get_command_from_info, get_group_from_info
 
 from robocell_cli.cli.errors import INPUT_LIMIT_FLAG
@@ -171,6 +171,15 @@ def _plain_flags(params: list[_click.Parameter], ctx: _click.Context) -> list[_c
     ``<list[float]>`` (its help says it is repeatable).
     """
     for param in params:
+        if isinstance(param, TyperArgument) and param.metavar is None and param.name:
+            # CELL in the usage line and the arguments panel alike; many of them are
+            # `{CELL}...` with the type of one, `<path>...`, not `<list[Path]>`
+            many = param.nargs == -1
+            param.metavar = param.name.upper().removesuffix("S" if many else "")
+            if many:
+                shown = re.sub(r"^<list\[(.*)\]>$", r"<\1>...", param.display_type(ctx)).lower()
+                setattr(param, "display_type_rich", lambda ctx, shown=shown: shown)  # noqa: B010
+            continue
         if not isinstance(param, TyperOption) or param.metavar is not None:
             continue
         if param.is_flag:

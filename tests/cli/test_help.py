@@ -48,3 +48,22 @@ def test_simulator_options_take_key_value() -> None:
     for command in (("optimise",), ("simulate",), ("estimator", "evaluate")):
         (row,) = [line for line in _help(*command) if "--simulator-option" in line]
         assert row.split()[1:4] == ["--simulator-option", "-S", "KEY=VALUE"]
+
+
+@pytest.mark.parametrize("command", _every_command(), ids=" ".join)
+def test_no_argument_shows_a_python_type(command: tuple[str, ...]) -> None:
+    """Arguments as options: no ``<list[Path]>``, and the usage line names each argument in
+    capitals (``{CELL}...`` where many are taken), as its row in the arguments panel does."""
+    lines = _help(*command)
+    assert [line for line in lines if "list[" in line] == []
+    (usage,) = [line for line in lines if "Usage:" in line]
+    assert usage == usage.replace("{cell", "")  # no lower-case argument name
+
+
+def test_many_cells_show_as_one_cell_repeated() -> None:
+    for command in ("batch", "validate", "experiment"):
+        lines = _help(command)
+        (usage,) = [line for line in lines if "Usage:" in line]
+        assert usage.split()[-1] == "{CELL}..."
+        (row,) = [line for line in lines if "Cell files (YAML)" in line]
+        assert row.split()[1:4] == ["*", "CELL", "<path>..."]
