@@ -348,7 +348,7 @@ def run_anytime_command(
                 "stopped: interrupted before any schedule that passes the checker: nothing written",
                 markup=False,
             )
-        _exit_anytime_interrupted(result.stop_signal)
+        exit_anytime_interrupted(result.stop_signal)
     doc = with_extra(outcome.to_dict(), anytime_document(result, simulation))
     if plot is not None and outcome.schedule is not None:
         from robocell_cli.output import plots
@@ -374,7 +374,7 @@ def run_anytime_command(
             + (f" and written to {out}" if out is not None else ""),
             markup=False,
         )
-        _exit_anytime_interrupted(result.stop_signal)
+        exit_anytime_interrupted(result.stop_signal)
     problems = []
     if outcome.schedule is None:
         advice = "raise --time-limit"
@@ -406,6 +406,6 @@ def run_anytime_command(
         raise typer.Exit(EXIT_FAILED)
 
 
-def _exit_anytime_interrupted(signum: int | None) -> NoReturn:
+def exit_anytime_interrupted(signum: int | None) -> NoReturn:
     """Exit as every interrupted command does: 130 after Ctrl-C, 143 after SIGTERM."""
     exit_interrupted(Terminated() if signum == signal.SIGTERM else KeyboardInterrupt())

@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import json
-from dataclasses import asdict
+from collections.abc import Callable
+from dataclasses import asdict, replace
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
-from robocell_cli.cli.choices import SimulatorName, SolverName, TimeLimit
+from robocell_cli.cli.choices import SimulatorName, SolverName
 from robocell_cli.cli.common import (
     EXIT_FAILED,
     JsonFlag,
@@ -28,6 +29,10 @@ from robocell_cli.cli.common import (
 )
 from robocell_cli.cli.experiment import DEFAULTS, print_rows
 
+if TYPE_CHECKING:
+    from robocell_cli.cell.model import Cell
+    from robocell_cli.solve.simulator import Simulator
+
 
 @handles_errors
 def pareto(
@@ -44,24 +49,51 @@ def pareto(
         Path | None, typer.Option("--plot", help="Trade-off curve to FILE (.png/.svg).")
     ] = None,
     solver: SolverName = DEFAULTS.solver,
-    time_limit: TimeLimit = DEFAULTS.time_limit,
+    time_limit: Annotated[
+        float | None,
+        typer.Option(
+            "--time-limit",
+            help="Solver time limit, s: per MILP; with --anytime, of each step's whole "
+            "anytime solve (the sweep takes up to --steps times it).",
+        ),
+    ] = DEFAULTS.time_limit,
+    cycle: Annotated[
+        float | None,
+        typer.Option(
+            "--cycle",
+            help="Start the sweep at this cycle time, s, instead of the time optimum "
+            "(which is then not computed).",
+        ),
+    ] = None,
+    anytime: Annotated[
+        bool,
+        typer.Option(
+            "--anytime",
+            help="Solve each step with the anytime solve (as optimise --anytime: for large "
+            "cells; best schedule within --time-limit, with a bound and gap; collisions "
+            "from the declared zones).",
+        ),
+    ] = False,
     quiet: StudyQuiet = False,
 ) -> None:
-    """Energy-optimal schedules across cycle times: the energy/cycle-time trade-off."""
-    if steps < 2:
-        raise UsageError(f"--steps must be at least 2, got {steps}")
-    if not relax > 0:
-        raise UsageError(f"--relax must be positive, got {relax}")
-    from robocell_cli.solve.options import check_relax
+    """Energy-optimal schedules across cycle times: the energy/cycle-time trade-off.
 
-    check_relax(relax)
+    A step that finds no schedule is reported as such (status, and why); exit 1 when the
+    time optimum the sweep starts from is not found.
+    """
+    from robocell_cli.solve.options import check_sweep
+
+    check_sweep(steps, relax)
     from robocell_cli import api
     from robocell_cli.cell.load import load_cell
     from robocell_cli.io import is_stdout, write_atomic
     from robocell_cli.solve.options import OptimiseOptions
     from robocell_cli.studies.experiment import pareto as sweep
 
-    options = OptimiseOptions(solver=solver, time_limit=time_limit)
+    if anytime and time_limit is None:
+        raise UsageError("--anytime needs a --time-limit")
+    # the values are checked as every optimisation's are
+    options = OptimiseOptions(solver=solver, time_limit=time_limit, cycle=cycle)
 
     plot_option_check(plot)
     check_outputs(("--out", out), ("--plot", plot), inputs=[cell])
@@ -74,11 +106,25 @@ def pareto(
     def say(line: str) -> None:
         lines(f"[{model.name}] {line}")
 
-    with reported_errors(file=cell):
-        points = sweep(model, sim, steps, relax, options, progress=say if lines.shown else None)
-    if not points:
-        fail("no collision-free time optimum: nothing to sweep", EXIT_FAILED)
-    rows = [asdict(p) for p in points]
+    shown = say if lines.shown else None
+    if anytime:
+        assert time_limit is not None
+        rows = _anytime_rows(model, cell, sim, steps, relax, solver, time_limit, cycle, shown)
+    else:
+        with reported_errors(file=cell):
+            points = sweep(
+                model, sim, steps, relax, replace(options, cycle=None), progress=shown, cycle=cycle
+            )
+        if not points:
+            fail("no collision-free time optimum: nothing to sweep", EXIT_FAILED)
+        rows = [asdict(p) for p in points]
+    for row in rows:
+        if row["milp_energy"] is None:
+            reason = f" ({row['failure']})" if row.get("failure") else ""
+            stderr.print(
+                f"warning: cycle {row['cycle_time']:.6g} s: {row['status']}{reason}",
+                markup=False,
+            )
     text = json.dumps(
         {"cell": model.name, "points": rows, "units": {"cycle_time": "s", "energy": "J"}}, indent=2
     )
@@ -87,18 +133,23 @@ def pareto(
         write_atomic(out, text + "\n")
         if not is_stdout(out):
             written.append(out)
+    if all(row["milp_energy"] is None for row in rows):
+        if not quiet:
+            for path in written:
+                stderr.print(f"wrote {path}", markup=False)
+        advice = "give a longer --cycle" + (" or raise --time-limit" if anytime else "")
+        fail(f"no cycle time of the sweep has a schedule; {advice}", EXIT_FAILED)
     if plot is not None:
         from robocell_cli.output import plots
 
+        # an anytime step proves a bound on the MILP energy, so that energy is drawn
+        energy_key = "milp_energy" if anytime else "simulated_energy"
         plots.save(
             plots.pareto(
-                [
-                    (p.cycle_time, p.simulated_energy)
-                    for p in points
-                    if p.simulated_energy is not None
-                ],
+                [(p["cycle_time"], p[energy_key]) for p in rows if p[energy_key] is not None],
                 cell=model.name,
-                energy="simulated energy",
+                energy="MILP energy" if anytime else "simulated energy",
+                bounds=[(p["cycle_time"], p["bound"]) for p in rows if p.get("bound") is not None],
             ),
             plot,
         )
@@ -114,3 +165,40 @@ def pareto(
     if quiet:
         return
     print_rows(f"{model.name}: energy-optimal schedules by cycle time (s, J)", rows)
+
+
+def _anytime_rows(
+    model: Cell,
+    path: Path,
+    sim: Simulator,
+    steps: int,
+    relax: float,
+    solver: str,
+    time_limit: float,
+    cycle: float | None,
+    progress: Callable[[str], None] | None,
+) -> list[dict[str, Any]]:
+    """``pareto --anytime``: one anytime solve per step; exit 1 without a start, 130 or
+    143 on Ctrl-C or SIGTERM (no output written)."""
+    from robocell_cli.cli.optimise import exit_anytime_interrupted
+    from robocell_cli.milp.backends import quiet_native_noise
+    from robocell_cli.solve.anytime import AnytimeOptions
+    from robocell_cli.studies.experiment import SweepInterrupted, pareto_anytime
+
+    with reported_errors(file=path), quiet_native_noise():
+        try:
+            result = pareto_anytime(
+                model,
+                sim,
+                steps,
+                relax,
+                AnytimeOptions(time_limit=time_limit, solver=solver),
+                progress,
+                cycle=cycle,
+            )
+        except SweepInterrupted as stopped:  # before reported_errors: it knows the signal
+            exit_anytime_interrupted(stopped.stop_signal)
+    if result.start is None:
+        advice = "raise --time-limit or give --cycle S"
+        fail(f"{result.failure}: nothing to sweep; {advice}", EXIT_FAILED)
+    return [asdict(p) for p in result.points]

@@ -89,6 +89,28 @@ def check_relax(relax: float, name: str = "relax") -> None:
     _check_at_most(relax, MAX_RELAX_PERCENT, "%", name)
 
 
+MIN_SWEEP_STEPS = 2
+"""Fewest cycle times of a sweep (``pareto``): its two ends."""
+
+
+def check_sweep(steps: int, relax: float) -> None:
+    """Refuse a sweep of cycle times (``pareto``) with fewer than :data:`MIN_SWEEP_STEPS`
+    steps or a lengthening not in (0, :data:`MAX_RELAX_PERCENT`] %.
+
+    Raises
+    ------
+    OptionsError
+        Naming option ``steps`` or ``relax``.
+    """
+    if steps < MIN_SWEEP_STEPS:
+        raise OptionsError(
+            f"{{steps}} must be at least {MIN_SWEEP_STEPS}, got {_shown(steps)}", "steps"
+        )
+    if not relax > 0:
+        raise OptionsError(f"{{relax}} must be positive, got {_shown(relax)}", "relax")
+    check_relax(relax)
+
+
 @dataclass(frozen=True, kw_only=True)
 class OptimiseOptions:
     """How to optimise a cell (keyword-only; validated on construction).

@@ -679,3 +679,24 @@ def test_save_rejects_other_extensions(tmp_path: Path) -> None:
         with pytest.raises(ValueError, match=r"\.png, \.svg"):
             plots.save(fig, tmp_path / name)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_pareto_draws_the_proven_bounds_dashed_and_says_which_is_which() -> None:
+    """An anytime sweep's bounds: a dashed line under the energies, both in the legend."""
+    fig = plots.pareto(
+        [(12.0, 58000.0), (14.0, 54000.0)],
+        energy="MILP energy",
+        bounds=[(14.0, 53500.0), (12.0, 57000.0)],
+    )
+    ((_, line),) = tagged(fig, "pareto-bound")
+    assert list(line.get_xdata()) == [12.0, 14.0]
+    assert list(line.get_ydata()) == [57000.0, 53500.0]
+    assert line.get_linestyle() == "--"
+    (ax,) = fig.axes
+    legend = ax.get_legend()
+    assert legend is not None
+    assert [t.get_text() for t in legend.get_texts()] == [
+        "best MILP energy found",
+        "proven lower bound of the MILP energy",
+    ]
+    assert plots.pareto([(12.0, 58000.0)]).axes[0].get_legend() is None  # exact: no legend

@@ -15,7 +15,7 @@ from robocell_cli.cli.app import app
 from robocell_cli.schedule.model import Schedule
 from robocell_cli.simulators.replay import ReplaySimulator
 from robocell_cli.solve.optimise import optimise_energy, optimise_time
-from robocell_cli.studies.experiment import pareto, run_experiment, tables
+from robocell_cli.studies.experiment import pareto, pareto_anytime, run_experiment, tables
 from tests.conftest import example
 
 
@@ -129,3 +129,70 @@ def test_unknown_baseline_is_refused() -> None:
     )
     assert energy.exit_code == 2
     assert "is not one of 'measured', 'measured+estimator'" in " ".join(energy.output.split())
+
+
+def test_pareto_from_a_given_cycle_skips_the_time_optimum() -> None:
+    """``cycle=13.2`` starts the sweep there: the points are 13.2 s and 10 % longer, each
+    the energy optimum the direct energy MILP finds at it (relative 1e-6, the gap)."""
+    cell = load_cell(example("figure-2-1"))
+    points = pareto(cell, ReplaySimulator(), steps=2, relax=10.0, cycle=13.2)
+    assert [p.cycle_time for p in points] == pytest.approx([13.2, 14.52], rel=1e-12)
+    g = build_graph(cell)
+    for p in points:
+        direct = optimise_energy(g, p.cycle_time, g.collision_zones)
+        assert p.milp_energy == pytest.approx(direct.energy.milp, rel=1e-6)
+
+
+def test_pareto_anytime_proves_the_exact_sweep() -> None:
+    """figure-2-1 (every collision a declared zone): the anytime sweep derives the same
+    time optimum as the exact sweep (12 s; tests/solve/test_cycle_basis.py) and at each cycle time
+    proves the energy the exact sweep finds (relative 1e-6, both solvers' gap), its bound
+    equal to it; every schedule passes the checker against all zones."""
+    import robocell_cli as rc
+
+    cell = load_cell(example("figure-2-1"))
+    exact = pareto(cell, ReplaySimulator(), steps=3, relax=20.0)
+    sweep = pareto_anytime(
+        cell, ReplaySimulator(), steps=3, relax=20.0, options=rc.AnytimeOptions(time_limit=30)
+    )
+    assert sweep.start == pytest.approx(12.0, rel=1e-9)
+    assert [p.cycle_time for p in sweep.points] == pytest.approx(
+        [p.cycle_time for p in exact], rel=1e-9
+    )
+    for point, reference, run in zip(sweep.points, exact, sweep.runs, strict=True):
+        assert point.status == "proven optimal"
+        assert reference.milp_energy is not None and point.milp_energy is not None
+        assert point.milp_energy == pytest.approx(reference.milp_energy, rel=1e-6)
+        assert point.bound == pytest.approx(point.milp_energy, rel=1e-6)
+        assert point.collisions == 0
+        schedule = run.result.schedule
+        assert schedule is not None and rc.check(cell, schedule, all_zones=True).ok
+
+
+def test_pareto_anytime_reports_a_cycle_without_schedule() -> None:
+    """Below the time optimum (12 s) no schedule exists: the point says so, the sweep goes
+    on to the next cycle time (12.1 s, feasible)."""
+    import robocell_cli as rc
+
+    cell = load_cell(example("figure-2-1"))
+    sweep = pareto_anytime(
+        cell,
+        ReplaySimulator(),
+        steps=2,
+        relax=100 * (12.1 / 11.0 - 1),
+        options=rc.AnytimeOptions(time_limit=30),
+        cycle=11.0,
+    )
+    first, second = sweep.points
+    assert first.status == "infeasible" and first.milp_energy is None
+    assert "no schedule exists at cycle time 11 s" in first.failure
+    assert second.cycle_time == pytest.approx(12.1, rel=1e-12)
+    assert second.milp_energy is not None and second.status == "proven optimal"
+
+
+def test_pareto_anytime_refuses_a_short_sweep() -> None:
+    from robocell_cli.errors import OptionsError
+
+    cell = load_cell(example("figure-2-1"))
+    with pytest.raises(OptionsError, match="steps"):
+        pareto_anytime(cell, ReplaySimulator(), steps=1)

@@ -52,6 +52,7 @@ def pareto(
     *,
     cell: str | None = None,
     energy: str = "energy",
+    bounds: Sequence[tuple[float, float]] = (),
 ) -> Figure:
     """Energy per cycle against cycle time, e.g. for a sweep of cycle times.
 
@@ -64,6 +65,9 @@ def pareto(
     energy : str
         Which energy the points are (``simulated energy``, ``MILP energy``): the y axis
         and the title say it.
+    bounds : sequence of (float, float)
+        ``(cycle time s, proven lower bound J)`` of the same energy where a solve that did
+        not prove its optimum gave one (an anytime sweep): drawn dashed, in the legend.
 
     Returns
     -------
@@ -88,6 +92,26 @@ def pareto(
             linewidth=1.4,
             label=tag("pareto"),
         )
+        if bounds:
+            below = _finite(bounds)
+            (bound_line,) = ax.plot(
+                [p[0] for p in below],
+                [p[1] for p in below],
+                color=BLUE,
+                marker="v",
+                markersize=4,
+                linewidth=1.0,
+                linestyle="--",
+                alpha=0.7,
+                label=tag("pareto-bound"),
+            )
+            ax.legend(
+                [ax.lines[0], bound_line],
+                [f"best {energy} found", f"proven lower bound of the {energy}"],
+                loc="best",
+                fontsize="small",
+                frameon=False,
+            )
         _axes(ax, energy)
         prefix = f"{cell}: " if cell else ""
         ax.set_title(f"{prefix}{energy} per cycle against cycle time")

@@ -77,7 +77,7 @@ def artist_tag(artist: Artist) -> tuple[str, ...] | None:
     - Profiles: ``("curve", VERTEX)``, ``("samples", VERTEX)``, ``("cut", VERTEX, K)``,
       ``("chosen", VERTEX)``.
     - Power: ``("power", ROBOT)`` (a stacked area) and ``("power-total",)`` (step line).
-    - Pareto: ``("pareto",)``.
+    - Pareto: ``("pareto",)`` and ``("pareto-bound",)`` (the proven lower bounds).
 
     Parameters
     ----------
