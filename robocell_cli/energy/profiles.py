@@ -28,6 +28,7 @@ import numpy.typing as npt
 from robocell_cli.energy.laurent import FloatArray, LaurentPolynomial
 
 __all__ = [
+    "DEFAULT_TOLERANCE_FRACTION",
     "MAX_CUTS",
     "Cut",
     "EnergyProfile",
@@ -45,6 +46,9 @@ MAX_CUTS = 200
 ENVELOPE_SAMPLES = 401
 #: Number of grid points used to check convexity.
 _CONVEXITY_GRID = 401
+DEFAULT_TOLERANCE_FRACTION = 1e-3
+"""Tangent linearisation error allowed: 0.1 % of each profile's range on its domain."""
+
 #: Number of grid points used by ``linearisation_error`` and ``default_tolerance``.
 _ERROR_GRID = 2001
 _EPS = float(np.finfo(np.float64).eps)
@@ -687,17 +691,22 @@ def make_profile(
     return envelope
 
 
-def default_tolerance(profile: EnergyProfile) -> float:
+def default_tolerance(
+    profile: EnergyProfile, fraction: float = DEFAULT_TOLERANCE_FRACTION
+) -> float:
     """Default linearisation tolerance (J) for a profile.
 
-    ``0.001 * (max f - min f)`` over the domain (0.1 % of the profile's range), but at least
-    ``1e-9 * max|f| + 1e-9`` J so that a flat profile still gets a positive tolerance.
+    ``fraction * (max f - min f)`` over the domain (by default 0.1 % of the profile's
+    range), but at least ``1e-9 * max|f| + 1e-9`` J so that a flat profile still gets a
+    positive tolerance.
 
     Parameters
     ----------
     profile : EnergyProfile
         Any profile; its values are taken on a 2001-point grid of the domain plus its
         breakpoints or stationary points when known.
+    fraction : float
+        The share of the profile's range allowed (:data:`DEFAULT_TOLERANCE_FRACTION`).
 
     Returns
     -------
@@ -711,7 +720,7 @@ def default_tolerance(profile: EnergyProfile) -> float:
     values = np.asarray(profile(points), dtype=np.float64)
     spread = float(np.max(values) - np.min(values))
     floor = 1e-9 * float(np.max(np.abs(values))) + 1e-9
-    return max(1e-3 * spread, floor)
+    return max(fraction * spread, floor)
 
 
 def estimator_profile(

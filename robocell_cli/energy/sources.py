@@ -14,12 +14,15 @@ from dataclasses import dataclass
 from robocell_cli.cell.graph import CellGraph, GraphVertex
 from robocell_cli.cell.model import Cell, Path, Vertex
 from robocell_cli.energy.laurent import FitResult, LaurentPolynomial, fit_laurent
-from robocell_cli.energy.profiles import Cut, EnergyProfile, default_tolerance, make_profile
+from robocell_cli.energy.profiles import (
+    DEFAULT_TOLERANCE_FRACTION,
+    Cut,
+    EnergyProfile,
+    default_tolerance,
+    make_profile,
+)
 from robocell_cli.energy.speed_map import SpeedDurationMap
 from robocell_cli.errors import EnergyDataError as EnergyDataError
-
-DEFAULT_TOLERANCE_FRACTION = 1e-3
-"""Tangent linearisation error allowed: 0.1 % of each profile's range on its domain."""
 
 
 @dataclass(frozen=True)
@@ -166,7 +169,7 @@ def _alternative_energy(
         profile = make_profile(
             polynomial, (gp.dm_min, gp.dm_max), name=f"{gv.name} path {gp.label}"
         )
-        tolerance = default_tolerance(profile) * (tolerance_fraction / DEFAULT_TOLERANCE_FRACTION)
+        tolerance = default_tolerance(profile, tolerance_fraction)
         cuts = profile.tangent_cuts(tolerance)
         paths.append(
             PathEnergy(
@@ -201,7 +204,7 @@ def _with_cuts(
     fit: FitResult | None,
     tolerance_fraction: float,
 ) -> VertexEnergy:
-    tolerance = default_tolerance(profile) * (tolerance_fraction / DEFAULT_TOLERANCE_FRACTION)
+    tolerance = default_tolerance(profile, tolerance_fraction)
     cuts = profile.tangent_cuts(tolerance)
     return VertexEnergy(
         index=gv.index,

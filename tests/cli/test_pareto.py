@@ -69,11 +69,8 @@ def test_anytime_sweep_matches_the_exact_one(tmp_path: Path) -> None:
     common = ["pareto", FIGURE, "--steps", "3", "-q"]
     exact = runner.invoke(app, [*common, "--out", str(exact_out)])
     picture = tmp_path / "pareto.png"
-    anytime = runner.invoke(
-        app,
-        [*common, "--anytime", "--time-limit", "30", "--out", str(anytime_out)]
-        + ["--plot", str(picture)],
-    )
+    outputs = ["--out", str(anytime_out), "--plot", str(picture)]
+    anytime = runner.invoke(app, [*common, "--anytime", "--time-limit", "30", *outputs])
     assert exact.exit_code == 0 and anytime.exit_code == 0, anytime.output
     assert picture.read_bytes().startswith(b"\x89PNG")
     reference = json.loads(exact_out.read_text())["points"]

@@ -185,6 +185,9 @@ def test_default_tolerance_by_hand() -> None:
     assert default_tolerance(profile) == pytest.approx(5e-4, rel=1e-9)
     flat = PolynomialProfile(LaurentPolynomial({0: 7.0}), (1.0, 4.0))
     assert default_tolerance(flat) == pytest.approx(8e-9, rel=1e-9)
+    # another share of the range scales it (0.01 * 0.5 J); the floor stays a floor
+    assert default_tolerance(profile, 1e-2) == pytest.approx(5e-3, rel=1e-9)
+    assert default_tolerance(flat, 1e-2) == pytest.approx(8e-9, rel=1e-9)
     cuts = flat.tangent_cuts()
     assert len(cuts) == 1
     assert flat.linearisation_error(cuts) == pytest.approx(0.0, abs=1e-12)
