@@ -81,20 +81,22 @@ class VertexEnergy:
 
 
 def vertex_polynomial(
-    cell: Cell, vertex: Vertex | Path, name: str | None = None
+    cell: Cell, vertex: Vertex | Path, name: str | None = None, path: str | None = None
 ) -> tuple[LaurentPolynomial, FitResult | None]:
-    """The energy polynomial of a vertex (or of a path): given, or fitted to its samples."""
+    """The energy polynomial of a vertex (or of its ``path``, by label): given, or fitted
+    to its samples; a problem names the vertex and the path."""
     name = name or (vertex.name if isinstance(vertex, Vertex) else None) or "?"
+    subject = f"vertex {name!r}" + (f" path {path!r}" if path is not None else "")
     if vertex.energy_profile is not None:
         return LaurentPolynomial(dict(vertex.energy_profile)), None
     samples = [s for s in vertex.samples or [] if s.energy is not None]
     if not samples:
-        raise EnergyDataError([f"vertex {name!r}: no energy_profile and no samples with energy"])
+        raise EnergyDataError([f"{subject}: no energy_profile and no samples with energy"])
     degrees = tuple(cell.profile_degrees)
     if len(samples) < len(degrees):
         raise EnergyDataError(
             [
-                f"vertex {name!r}: {len(samples)} energy samples cannot fit "
+                f"{subject}: {len(samples)} energy samples cannot fit "
                 f"{len(degrees)} coefficients (degrees {list(degrees)})"
             ]
         )
@@ -120,12 +122,16 @@ def measured_energy(
     for gv in graph.real_vertices:
         vertex = cell.find_vertex(gv.name)
         if gv.paths:
-            problems.extend(_alternative_power_problems(graph, gv))
+            # every vertex and every path is checked, so that one error lists them all
+            power = _alternative_power_problems(graph, gv)
+            try:
+                energy = _alternative_energy(graph, gv, tolerance_fraction)
+            except EnergyDataError as exc:
+                problems.extend(power + exc.problems)
+                continue
+            problems.extend(power)
             if not problems:
-                try:
-                    out[gv.index] = _alternative_energy(graph, gv, tolerance_fraction)
-                except EnergyDataError as exc:
-                    problems.extend(exc.problems)
+                out[gv.index] = energy
             continue
         if gv.power_before is None or gv.power_after is None:
             problems.append(f"vertex {gv.name!r}: no wait_power {{before, after}} (W)")
@@ -163,9 +169,16 @@ def _alternative_energy(
     cell = graph.cell
     vertex = cell.find_vertex(gv.name)
     paths = []
+    problems: list[str] = []
     for gp in gv.paths:
         data: Vertex | Path = vertex if vertex.paths is None else vertex.paths[gp.index]
-        polynomial, fit = vertex_polynomial(cell, data, gv.name)
+        try:
+            polynomial, fit = vertex_polynomial(
+                cell, data, gv.name, None if vertex.paths is None else gp.label
+            )
+        except EnergyDataError as exc:
+            problems.extend(exc.problems)
+            continue
         profile = make_profile(
             polynomial, (gp.dm_min, gp.dm_max), name=f"{gv.name} path {gp.label}"
         )
@@ -182,6 +195,8 @@ def _alternative_energy(
                 fit,
             )
         )
+    if problems:
+        raise EnergyDataError(problems)
     first = paths[0]
     return VertexEnergy(
         index=gv.index,

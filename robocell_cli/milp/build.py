@@ -83,9 +83,8 @@ def _common_constraints(
         alt.conditional_resolutions(model, graph, xs, choices, frame, conditional, collision_big_m)
 
 
-def _collision_big_m(graph: CellGraph, period: float, gap: float) -> float:
+def _collision_big_m(period: float, gap: float) -> float:
     """M of a conditional resolution (A17): omega + eps (see docs/model.md)."""
-    del graph
     return period + gap
 
 
@@ -100,7 +99,7 @@ def build_time_milp(graph: CellGraph, resolutions: Iterable[Resolution] = ()) ->
     xs = add_schedule_variables(model, graph, frame, with_energy=False)
     resolutions = tuple(resolutions)
     tau_upper = model.variables[tau.index].ub
-    big_m = _collision_big_m(graph, 1.0, graph.safety_gap * tau_upper)
+    big_m = _collision_big_m(1.0, graph.safety_gap * tau_upper)
     _common_constraints(model, graph, xs, frame, resolutions, big_m)
     if xs.choices is not None:
         alt.time_path_durations(model, graph, xs, xs.choices, tau, tau_upper)
@@ -132,7 +131,7 @@ def build_energy_milp(
     frame = Frame(omega=omega)
     xs = add_schedule_variables(model, graph, frame, with_energy=True)
     resolutions = tuple(resolutions)
-    big_m = _collision_big_m(graph, omega, graph.safety_gap)
+    big_m = _collision_big_m(omega, graph.safety_gap)
     _common_constraints(model, graph, xs, frame, resolutions, big_m)
     c.energy_tangents(model, graph, xs, cuts)
     idle_energy = c.idle_mode_choice(model, graph, xs, frame, idle or {})

@@ -578,11 +578,13 @@ class _State:
             self._record("full MILP")
 
     def proven(self, relative_gap: float) -> bool:
+        """Whether the checked incumbent is within ``relative_gap`` of the bound.
+
+        The full MILP's incumbent (``full_energy``) does not count: it has not passed the
+        checker, and the run would otherwise stop on a schedule it may refuse.
+        """
         with self.lock:
-            best = self.energy
-            if self.full_energy is not None and (best is None or self.full_energy < best):
-                best = self.full_energy
-            gap = _gap(best, self.bound)
+            gap = _gap(self.energy, self.bound)
             return gap is not None and gap <= relative_gap
 
 
@@ -903,9 +905,11 @@ class _Run:
         master = self.master
         assert master is not None
         model = master.built.model
+        # the schedule's alternatives, by the master's names (as the time MILP's); the time
+        # MILP's own values stay as they are for the solves after this one
+        values = self.time_values
         if choices is not None and master.built.variables.choices is not None:
-            # the schedule's alternatives, by the master's names (as the time MILP's)
-            self.time_values = {
+            values = {
                 model.variables[var.index].name: choices[key]
                 for key, var in master.built.variables.choices.binaries.items()
                 if key in choices
@@ -921,14 +925,14 @@ class _Run:
             if k in master.zone_of:
                 res = master.zone_of[k]
                 value = _order_value(master, res, schedule, k)
-                if value is None and self._unselected(res):
+                if value is None and self._unselected(res, values):
                     value = _relaxed_order_value(master, res, schedule, k)
             elif k in master.idle_pick:  # motors on: the time schedule's waits
                 value = 1.0 if master.idle_pick[k] else 0.0
             elif k in base_picks:
                 value = 0.0
-            elif name in self.time_values:
-                value = float(round(self.time_values[name]))
+            elif name in values:
+                value = float(round(values[name]))
             else:
                 continue
             if value is not None:
@@ -1018,8 +1022,9 @@ class _Run:
         if better is not None and better.objective < result.objective:
             self._accept(better, source)
 
-    def _unselected(self, res: Resolution) -> bool:
-        """Whether a side of a conditional zone is an alternative the time schedule left out."""
+    def _unselected(self, res: Resolution, values: Mapping[str, float]) -> bool:
+        """Whether a side of a conditional zone is an alternative that ``values`` (a time
+        schedule's integers by the master's names) leave out."""
         master = self.master
         assert master is not None
         choices = master.built.variables.choices
@@ -1031,7 +1036,7 @@ class _Run:
             var = choices.binaries.get((choice[0], vertex, choice[1]))
             if var is None:  # the vertex's only alternative: always chosen
                 continue
-            value = self.time_values.get(master.built.model.variables[var.index].name)
+            value = values.get(master.built.model.variables[var.index].name)
             if value is not None and round(value) == 0:
                 return True
         return False

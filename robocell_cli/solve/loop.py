@@ -36,6 +36,7 @@ from robocell_cli.schedule import Schedule
 from robocell_cli.schedule.timeline import zones_too_close
 from robocell_cli.solve.cuts import collision_cut, learn_cut
 from robocell_cli.solve.optimise import optimise_energy, optimise_time, relaxed
+from robocell_cli.solve.options import check_max_iterations
 from robocell_cli.solve.result import Iteration, Result, StopReason
 from robocell_cli.solve.simulator import (
     Measurement,
@@ -231,7 +232,13 @@ def run_loop(
     ``build_graph(cell)`` after the initial simulations), or with what ``energy_source``
     computes from the cell after them, or else with the cell's measured profiles; the
     result carries that model.
+
+    Raises
+    ------
+    OptionsError
+        If ``max_iterations`` is less than 1.
     """
+    check_max_iterations(max_iterations)
     say = progress or (lambda _msg: None)
     given_cell = cell
     cell = complete_measurements(cell, simulator)

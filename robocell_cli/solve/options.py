@@ -89,6 +89,21 @@ def check_relax(relax: float, name: str = "relax") -> None:
     _check_at_most(relax, MAX_RELAX_PERCENT, "%", name)
 
 
+def check_max_iterations(max_iterations: int) -> None:
+    """Refuse fewer than one simulation round of the loop.
+
+    Raises
+    ------
+    OptionsError
+        Naming option ``max_iterations``.
+    """
+    if max_iterations < 1:
+        raise OptionsError(
+            f"{{max_iterations}} must be at least 1, got {_shown(max_iterations)}",
+            "max_iterations",
+        )
+
+
 MIN_SWEEP_STEPS = 2
 """Fewest cycle times of a sweep (``pareto``): its two ends."""
 
@@ -210,11 +225,7 @@ class OptimiseOptions:
             raise OptionsError(
                 f"{{cuts}} must be lazy or all, got {_shown(repr(self.cuts))}", "cuts"
             )
-        if self.max_iterations < 1:
-            raise OptionsError(
-                f"{{max_iterations}} must be at least 1, got {_shown(self.max_iterations)}",
-                "max_iterations",
-            )
+        check_max_iterations(self.max_iterations)
 
     @property
     def solve_options(self) -> SolveOptions:

@@ -244,3 +244,45 @@ def test_no_first_schedule_ends_the_parallel_relaxation() -> None:
     assert result.outcome.schedule is None
     assert result.stopped == "no schedule"
     assert not solves_running()
+
+
+def test_an_unchecked_full_milp_incumbent_proves_nothing() -> None:
+    """Issue 23, item 5: the full MILP's reported incumbent (90 J, not checked) under a
+    bound of 90 J left the checked incumbent of 100 J 10 % from the bound, but the run
+    counted itself proven; only the checked one counts (gap 10 % > 1e-4)."""
+    cell = generate_cell(ALTERNATIVES, 1)
+    first = _constructions(build_graph(cell), relaxation=False)
+    assert first.outcome.schedule is not None
+    state = _State(time.perf_counter(), None)
+    state.offer(100.0, [], first.outcome.schedule, "first")
+    state.full_incumbent(90.0)
+    state.raise_bound(90.0, "bound")
+    assert not state.proven(1e-4)
+    assert state.proven(0.11)  # the checked one is within 11 %
+    state.offer(90.0, [], first.outcome.schedule, "search")
+    assert state.proven(1e-4)
+
+
+def test_a_fixed_sides_solve_leaves_the_time_values_alone() -> None:
+    """Issue 23, item 5: the construction from other alternatives replaced the time MILP's
+    values as a side effect; now it solves with its own and the run's stay as they were,
+    and its solution still holds the alternatives it was given."""
+    from robocell_cli.solve.anytime import default_choices
+
+    run = _run_at_construction()
+    assert run.master is not None and run.state.schedule is not None
+    choices = default_choices(run.graph)
+    assert choices is not None
+    kept = {"sentinel": 1.0}
+    run.time_values = dict(kept)
+    result = run._fixed_sides_solve(run.state.schedule, choices)
+    assert run.time_values == kept
+    assert result.status.has_solution
+    model = run.master.built.model
+    binaries = run.master.built.variables.choices
+    assert binaries is not None
+    for key, var in binaries.binaries.items():
+        if key in choices:
+            assert round(result.values[var.index]) == round(choices[key]), model.variables[
+                var.index
+            ].name

@@ -102,3 +102,13 @@ def test_a_zone_the_milp_makes_touch_survives_the_speed_rounding(solver: str) ->
     assert 5.0e-6 < r1v0.movement - replayed < 5.2e-6
     report = check_schedule(cell, schedule, build_graph(cell).collision_zones)
     assert report.ok, report.violations
+
+
+@pytest.mark.parametrize("rounds", [0, -3])
+def test_fewer_than_one_round_is_an_options_error(rounds: int) -> None:
+    """Issue 23, item 5: ``run_loop(max_iterations=0)`` raised UnboundLocalError."""
+    from robocell_cli.errors import OptionsError
+
+    cell = load_cell(example("figure-2-1"))
+    with pytest.raises(OptionsError, match="max_iterations must be at least 1"):
+        run_loop(cell, ReplaySimulator(), max_iterations=rounds)
