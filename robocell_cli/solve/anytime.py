@@ -108,6 +108,12 @@ from robocell_cli.schedule.timeline import (
 from robocell_cli.solve.checker import check_schedule
 from robocell_cli.solve.greedy import greedy_zone_sides
 from robocell_cli.solve.optimise import fastest_at_cycle, optimise_time, relaxed
+from robocell_cli.solve.options import (
+    check_at_least,
+    check_gap,
+    check_solver,
+    check_time_limit,
+)
 from robocell_cli.solve.result import EnergyFigures, Result
 
 _log = logging.getLogger(__name__)
@@ -182,6 +188,20 @@ class AnytimeOptions:
     max_free: int = 500
     relaxation: bool = True
     full_milp: bool = True
+
+    def __post_init__(self) -> None:
+        """Refuse values the run cannot take (:class:`~robocell_cli.errors.OptionsError`,
+        naming the field), as :class:`~robocell_cli.solve.options.OptimiseOptions` does."""
+        check_time_limit(self.time_limit)
+        check_at_least(self.threads, 1, "threads")
+        check_solver(self.solver)
+        check_gap(self.relative_gap, "relative_gap")
+        if self.max_rounds is not None:
+            check_at_least(self.max_rounds, 0, "max_rounds")  # 0: the construction alone
+        check_at_least(self.node_limit, 1, "node_limit")
+        check_time_limit(self.neighbourhood_seconds, "neighbourhood_seconds")
+        check_at_least(self.initial_free, 1, "initial_free")
+        check_at_least(self.max_free, 1, "max_free")
 
 
 @dataclass(frozen=True)
@@ -709,8 +729,16 @@ class _Run:
         """Neighbourhood key -> integers its next neighbourhood frees at most (halved where
         one ran out of its cap with nothing better, grown by half once one is proven)."""
         self.failure = ""
+        """Why no schedule was found (for the notes and the error)."""
+        self.infeasible = False
+        """Whether a solve proved that no schedule exists (the status, not the text)."""
 
     # ---- helpers
+
+    def no_schedule_exists(self, failure: str) -> None:
+        """Record that a solve proved the cell has no schedule, and why."""
+        self.failure = failure
+        self.infeasible = True
 
     def energy_data(self) -> dict[int, VertexEnergy]:
         """The energy data (waits for it; re-raises an error computing it)."""
@@ -834,7 +862,7 @@ class _Run:
                 continue
             if outcome.schedule is None:
                 if outcome.status == SolveStatus.INFEASIBLE:
-                    self.failure = (
+                    self.no_schedule_exists(
                         "no schedule exists"
                         + (f" at cycle time {cycle:.6g} s" if cycle is not None else "")
                         + (" (the time MILP with the zones met so far is infeasible)")
@@ -893,7 +921,7 @@ class _Run:
         # first solution of the master: energies are >= 0, so a gap of 1 stops at the first
         result = self.solve(model, self.remaining(), SolveHooks(), gap=1.0)
         if result.status == SolveStatus.INFEASIBLE:
-            self.failure = f"no schedule exists at cycle time {self.cycle_time:.6g} s"
+            self.no_schedule_exists(f"no schedule exists at cycle time {self.cycle_time:.6g} s")
         self._accept(result, "construction (first MILP solution)")
 
     def _fixed_sides_solve(
@@ -1287,7 +1315,7 @@ class _Run:
         if result.status == SolveStatus.OPTIMAL:
             self.state.raise_bound(result.objective, "full MILP (optimal)")
         if result.status == SolveStatus.INFEASIBLE:
-            self.failure = f"no schedule exists at cycle time {self.cycle_time:.6g} s"
+            self.no_schedule_exists(f"no schedule exists at cycle time {self.cycle_time:.6g} s")
 
     def lp_bound(self) -> None:
         master = self.master
@@ -1431,7 +1459,7 @@ def optimise_anytime(
         if (
             run.cycle_time is None
             and cycle_time is not None
-            and not run.failure.startswith("no schedule exists")
+            and not run.infeasible
             and not interrupt.is_set
         ):
             # no zone sides within the time MILP's share (none proven impossible either):
@@ -1499,11 +1527,7 @@ def _finish(run: _Run, state: _State, started: float, interrupted: bool) -> Anyt
     proven = gap is not None and gap <= run.options.relative_gap
     if state.schedule is None:
         stopped = "interrupted" if interrupted else "no schedule"
-        status = (
-            SolveStatus.INFEASIBLE
-            if "no schedule exists" in run.failure
-            else (SolveStatus.NO_SOLUTION)
-        )
+        status = SolveStatus.INFEASIBLE if run.infeasible else (SolveStatus.NO_SOLUTION)
     else:
         stopped = (
             "proven optimal"

@@ -89,6 +89,18 @@ def check_relax(relax: float, name: str = "relax") -> None:
     _check_at_most(relax, MAX_RELAX_PERCENT, "%", name)
 
 
+def check_at_least(value: int, least: int, name: str) -> None:
+    """Refuse a count below ``least``.
+
+    Raises
+    ------
+    OptionsError
+        Naming option ``name``.
+    """
+    if not value >= least:
+        raise OptionsError(f"{{{name}}} must be at least {least}, got {_shown(value)}", name)
+
+
 def check_max_iterations(max_iterations: int) -> None:
     """Refuse fewer than one simulation round of the loop.
 
@@ -97,10 +109,46 @@ def check_max_iterations(max_iterations: int) -> None:
     OptionsError
         Naming option ``max_iterations``.
     """
-    if max_iterations < 1:
+    check_at_least(max_iterations, 1, "max_iterations")
+
+
+def check_time_limit(seconds: float, name: str = "time_limit") -> None:
+    """Refuse a time limit not in (0, :data:`MAX_TIME_LIMIT_S`] s (NaN included).
+
+    Raises
+    ------
+    OptionsError
+        Naming option ``name``.
+    """
+    if not seconds > 0:
+        raise OptionsError(f"{{{name}}} must be positive, got {_shown(seconds)}", name)
+    _check_at_most(seconds, MAX_TIME_LIMIT_S, "s", name)
+
+
+def check_gap(gap: float, name: str = "gap") -> None:
+    """Refuse a relative optimality gap not in [0, 1).
+
+    Raises
+    ------
+    OptionsError
+        Naming option ``name``.
+    """
+    if not 0 <= gap < 1:
+        raise OptionsError(f"{{{name}}} must be in [0, 1), got {_shown(gap)}", name)
+
+
+def check_solver(solver: str) -> None:
+    """Refuse a MILP backend that is not registered.
+
+    Raises
+    ------
+    OptionsError
+        Naming option ``solver`` and the backends there are.
+    """
+    if solver not in backend_names():
         raise OptionsError(
-            f"{{max_iterations}} must be at least 1, got {_shown(max_iterations)}",
-            "max_iterations",
+            f"unknown solver {_shown(repr(solver))}; choose one of {', '.join(backend_names())}",
+            "solver",
         )
 
 
@@ -186,17 +234,10 @@ class OptimiseOptions:
                 f"{{objective}} must be energy or time, got {_shown(repr(self.objective))}",
                 "objective",
             )
-        if self.time_limit is not None and not self.time_limit > 0:
-            raise OptionsError(
-                f"{{time_limit}} must be positive, got {_shown(self.time_limit)}", "time_limit"
-            )
-        _check_at_most(self.time_limit, MAX_TIME_LIMIT_S, "s", "time_limit")
-        if not 0 <= self.gap < 1:
-            raise OptionsError(f"{{gap}} must be in [0, 1), got {_shown(self.gap)}", "gap")
-        if self.threads < 1:
-            raise OptionsError(
-                f"{{threads}} must be at least 1, got {_shown(self.threads)}", "threads"
-            )
+        if self.time_limit is not None:
+            check_time_limit(self.time_limit)
+        check_gap(self.gap)
+        check_at_least(self.threads, 1, "threads")
         if self.energy not in ENERGY_CHOICES:
             raise OptionsError(
                 f"{{energy}} must be auto, measured or estimator, got {_shown(repr(self.energy))}",
@@ -215,12 +256,7 @@ class OptimiseOptions:
                 "relax",
                 "objective",
             )
-        if self.solver not in backend_names():
-            raise OptionsError(
-                f"unknown solver {_shown(repr(self.solver))}; "
-                f"choose one of {', '.join(backend_names())}",
-                "solver",
-            )
+        check_solver(self.solver)
         if self.cuts not in CUTS_MODES:
             raise OptionsError(
                 f"{{cuts}} must be lazy or all, got {_shown(repr(self.cuts))}", "cuts"

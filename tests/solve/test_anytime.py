@@ -268,3 +268,34 @@ def test_missing_energy_data_is_raised_from_its_thread() -> None:
     graph = build_graph(stripped)
     with pytest.raises(EnergyDataError):
         optimise_anytime(graph, cell.cycle_time, None, AnytimeOptions(time_limit=30.0))
+
+
+@pytest.mark.parametrize(
+    ("field", "value", "message"),
+    [
+        ("threads", 0, "threads must be at least 1, got 0"),
+        ("max_free", 0, "max_free must be at least 1, got 0"),
+        ("initial_free", 0, "initial_free must be at least 1, got 0"),
+        ("node_limit", 0, "node_limit must be at least 1, got 0"),
+        ("max_rounds", -1, "max_rounds must be at least 0, got -1"),
+        ("relative_gap", 2.0, r"relative_gap must be in \[0, 1\), got 2.0"),
+        ("solver", "nope", "unknown solver 'nope'; choose one of"),
+        ("time_limit", float("inf"), "time_limit must be at most 1e\\+06 s, got inf"),
+        ("time_limit", 0.0, "time_limit must be positive, got 0.0"),
+        ("neighbourhood_seconds", float("nan"), "neighbourhood_seconds must be positive"),
+    ],
+)
+def test_bad_anytime_options_are_refused_naming_the_field(
+    field: str, value: object, message: str
+) -> None:
+    """Issue 23, item 2: AnytimeOptions took threads=0, max_free=0, relative_gap=2.0 and
+    solver="nope"; now each is an OptionsError naming the field, as OptimiseOptions'."""
+    from robocell_cli.errors import OptionsError
+
+    with pytest.raises(OptionsError, match=message) as raised:
+        AnytimeOptions(**{field: value})
+    assert raised.value.names == (field,)
+
+
+def test_anytime_options_take_the_construction_alone() -> None:
+    assert AnytimeOptions(max_rounds=0).max_rounds == 0  # construction, no neighbourhood
