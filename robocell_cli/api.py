@@ -97,7 +97,10 @@ def optimise(
         The cell (:func:`robocell_cli.load_cell`, :func:`robocell_cli.cell_from_dict`).
     options
         What to optimise and how (default: :class:`OptimiseOptions` ``()``: the energy at
-        the shortest collision-free cycle time).
+        the shortest collision-free cycle time, by the loop).  ``method="anytime"`` runs
+        :func:`optimise_anytime` within ``time_limit`` and returns its best schedule as
+        a result like the loop's (stop reason ``proven optimal``, ``time limit``, ...,
+        graph, simulation); its history is in :func:`optimise_anytime`'s run.
     simulator
         A simulator object to use instead of ``options.simulator`` (e.g. your own
         implementation of :class:`~robocell_cli.solve.simulator.Simulator`).
@@ -105,7 +108,8 @@ def optimise(
         Collision resolutions already known (e.g. from an earlier result): the MILP
         starts with them as cuts.
     progress
-        Called with a line of text after each MILP.
+        Called with a line of text after each MILP (the anytime method: after each new
+        incumbent or bound).
 
     Returns
     -------
@@ -124,6 +128,8 @@ def optimise(
     """
     options = options or OptimiseOptions()
     sim = simulator or make_simulator(cell, options.simulator, options.simulator_options)
+    if options.method == "anytime":
+        return _optimise_by_anytime(cell, options, sim, progress)
     try:
         return run_loop(
             cell,
@@ -142,6 +148,39 @@ def optimise(
     except InterruptedWithBest as stopped:
         stopped.best = interrupted_result(stopped.best, stopped.graph)
         raise
+
+
+def _optimise_by_anytime(
+    cell: Cell,
+    options: OptimiseOptions,
+    simulator: Simulator,
+    progress: ProgressCallback | None,
+) -> Result:
+    """:func:`optimise` with ``method="anytime"``: :func:`optimise_anytime` with the same
+    options, its result (stop reason, graph, simulation) returned as the loop's is."""
+    from robocell_cli.solve.anytime import AnytimeOptions
+
+    def say(p: Progress) -> None:
+        if progress is not None:
+            energy = "-" if p.energy is None else f"{p.energy:,.1f} J"
+            bound = "-" if p.bound is None else f"{p.bound:,.1f} J"
+            progress(f"{p.seconds:.1f} s: energy {energy}, bound {bound} ({p.source})")
+
+    run = optimise_anytime(
+        cell,
+        AnytimeOptions.of(options),
+        cycle=options.cycle,
+        relax=options.relax,
+        simulator=simulator,
+        progress=say,
+    )
+    result = run.result
+    if run.anytime.stopped == StopReason.INTERRUPTED:
+        graph = run.anytime.graph
+        # the best schedule so far, checked against every declared zone, or none
+        best = result if result.check is not None and result.check.ok else None
+        raise InterruptedWithBest(result.solve, best, graph)
+    return result
 
 
 def interrupted_result(best: Result | None, graph: CellGraph) -> Result | None:
@@ -244,8 +283,15 @@ def optimise_anytime(
         )
         outcome = replace(outcome, outcome=best)
         assert best.schedule is not None
-        if outcome.stopped != "interrupted":
+        if outcome.stopped != StopReason.INTERRUPTED:
             simulation = sim.run(measured, best.schedule)
+            # the result carries its simulation, as a loop's does
+            best = replace(
+                best,
+                simulation=simulation,
+                energy=replace(best.energy, simulated=simulation.energy),
+            )
+            outcome = replace(outcome, outcome=best)
     return AnytimeRun(outcome, simulation)
 
 
@@ -270,7 +316,7 @@ def check(
     cell: Cell,
     schedule: Schedule,
     *,
-    all_zones: bool = False,
+    all_zones: bool = True,
     energy: EnergyModel | None = None,
 ) -> CheckReport:
     """Check ``schedule`` against ``cell``, independently of how it was found.
@@ -278,8 +324,10 @@ def check(
     Parameters
     ----------
     all_zones
-        Check every declared collision zone as well as the resolutions the schedule lists.
-        A cell given by robot models only is measured first (:func:`measure_cell`).
+        Check every declared collision zone as well as the resolutions the schedule lists
+        (the default, as ``robocell check`` does); ``False``: only the resolutions the
+        schedule lists (``robocell check --listed-only``).  A cell given by robot models
+        only is measured first (:func:`measure_cell`).
     energy
         The energy data to recompute its energy with (e.g. a result's
         :attr:`~robocell_cli.solve.result.Result.energy_model`); default: the cell's

@@ -316,3 +316,17 @@ def test_batch_chooses_the_energy_source_as_optimise_does() -> None:
     row = run_job(Job(str(path), simulator_options=tuple(options.items())))
     assert row["error"] is None and row["status"] == "optimal"
     assert row["energy_evaluated"] == pytest.approx(direct.energy.evaluated, rel=1e-9)
+
+
+def test_check_checks_every_declared_zone_by_default() -> None:
+    """Issue 23, item 3: figure-2-1's time optimum without its zones (the time MILP with
+    no resolution) collides in a declared zone: ``rc.check`` fails it by default, as
+    ``robocell check`` does, and passes it with ``all_zones=False`` (it lists none)."""
+    from robocell_cli.cell.graph import build_graph
+    from robocell_cli.solve.optimise import optimise_time
+
+    cell = rc.load_cell(example("figure-2-1"))
+    zone_free = optimise_time(build_graph(cell), ())
+    assert zone_free.schedule is not None
+    assert not rc.check(cell, zone_free.schedule).ok
+    assert rc.check(cell, zone_free.schedule, all_zones=False).ok

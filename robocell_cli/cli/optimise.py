@@ -15,7 +15,6 @@ from robocell_cli.cli.common import (
     JsonFlag,
     ProgressLines,
     SimulatorOptions,
-    UsageError,
     check_outputs,
     echo_json,
     handles_errors,
@@ -177,6 +176,8 @@ def optimise(
             quiet,
             plot,
             keep_interrupted,
+            cuts,
+            max_iterations,
         )
         return
     options = OptimiseOptions(
@@ -192,6 +193,7 @@ def optimise(
         energy=energy,
         simulator=simulator,
         simulator_options=parse_key_values(simulator_option, "--simulator-option"),
+        seed=seed,
     )
     plot_option_check(plot)
     check_outputs(("--out", out), ("--plot", plot), inputs=[cell])
@@ -262,7 +264,7 @@ def write_plots(path: Path, result: Result) -> None:
 
 def run_anytime_command(
     cell_path: Path,
-    objective: str,
+    objective: Objective,
     cycle: float | None,
     relax: float | None,
     solver: str,
@@ -272,12 +274,14 @@ def run_anytime_command(
     seed: int,
     simulator: str,
     sim_options: list[str] | None,
-    energy: str,
+    energy: EnergyChoice,
     as_json: bool,
     out: Path | None,
     quiet: bool,
     plot: Path | None,
     keep_interrupted: bool = False,
+    cuts: CutsMode = DEFAULTS.cuts,
+    max_iterations: int = DEFAULTS.max_iterations,
 ) -> None:
     """``optimise --anytime``: check options, run the anytime solve, simulate, report.
 
@@ -292,15 +296,21 @@ def run_anytime_command(
     from robocell_cli.output.report import anytime_document, print_result, to_json, with_extra
     from robocell_cli.solve.anytime import AnytimeOptions, Progress
 
-    if objective != "energy":
-        raise UsageError("--anytime minimises energy: --objective time is not supported")
-    if energy == "estimator":
-        raise UsageError("--anytime uses measured energy data: --energy estimator is not supported")
-    if time_limit is None:
-        raise UsageError("--anytime needs a --time-limit")
-    # the values are checked as every optimisation's are
+    # the values and what the anytime method takes are checked by the options, as every
+    # optimisation's are
     options = OptimiseOptions(
-        cycle=cycle, relax=relax, solver=solver, time_limit=time_limit, gap=gap, threads=threads
+        method="anytime",
+        objective=objective,
+        energy=energy,
+        cuts=cuts,
+        max_iterations=max_iterations,
+        cycle=cycle,
+        relax=relax,
+        solver=solver,
+        time_limit=time_limit,
+        gap=gap,
+        threads=threads,
+        seed=seed,
     )
     plot_option_check(plot)
     check_outputs(("--out", out), ("--plot", plot), inputs=[cell_path])
@@ -327,13 +337,7 @@ def run_anytime_command(
         warnings.simplefilter("always")
         run = api.optimise_anytime(
             model,
-            AnytimeOptions(
-                time_limit=time_limit,
-                threads=options.threads,
-                seed=seed,
-                solver=solver,
-                relative_gap=options.gap,
-            ),
+            AnytimeOptions.of(options),
             cycle=cycle,
             relax=relax,
             simulator=sim,

@@ -85,6 +85,7 @@ from robocell_cli.energy.sources import (
     try_measured_energy,
     waiting_powers,
 )
+from robocell_cli.errors import OptionsError
 from robocell_cli.milp.backends import (
     DEFAULT_BACKEND,
     Interrupt,
@@ -109,12 +110,13 @@ from robocell_cli.solve.checker import check_schedule
 from robocell_cli.solve.greedy import greedy_zone_sides
 from robocell_cli.solve.optimise import fastest_at_cycle, optimise_time, relaxed
 from robocell_cli.solve.options import (
+    OptimiseOptions,
     check_at_least,
     check_gap,
     check_solver,
     check_time_limit,
 )
-from robocell_cli.solve.result import EnergyFigures, Result
+from robocell_cli.solve.result import EnergyFigures, Result, StopReason
 
 _log = logging.getLogger(__name__)
 
@@ -189,6 +191,22 @@ class AnytimeOptions:
     relaxation: bool = True
     full_milp: bool = True
 
+    @classmethod
+    def of(cls, options: OptimiseOptions) -> AnytimeOptions:
+        """The anytime options of ``options`` (``method="anytime"``, so validated): its
+        time limit (the whole run's), threads, seed, solver and gap."""
+        if options.time_limit is None:
+            raise OptionsError(
+                "the anytime method needs a {time_limit} (the whole run's)", "time_limit"
+            )
+        return cls(
+            time_limit=options.time_limit,
+            threads=options.threads,
+            seed=options.seed,
+            solver=options.solver,
+            relative_gap=options.gap,
+        )
+
     def __post_init__(self) -> None:
         """Refuse values the run cannot take (:class:`~robocell_cli.errors.OptionsError`,
         naming the field), as :class:`~robocell_cli.solve.options.OptimiseOptions` does."""
@@ -237,7 +255,9 @@ class AnytimeOutcome:
         ``optimal`` when the gap is within ``relative_gap``, else ``feasible``; its solve's
         ``bound`` is the best proven lower bound and ``solve_seconds`` the whole run).
     stopped
-        ``proven optimal``, ``time limit``, ``round limit``, ``interrupted``, or
+        A :class:`~robocell_cli.solve.result.StopReason` (also the outcome's
+        ``stop_reason``): ``proven optimal``, ``time limit``, ``round limit``,
+        ``interrupted``, or
         ``no schedule``.
     first_feasible_seconds
         Time from the start to the first collision-free schedule, s.
@@ -261,7 +281,7 @@ class AnytimeOutcome:
     """
 
     outcome: Result
-    stopped: str
+    stopped: StopReason
     first_feasible_seconds: float | None
     history: list[Progress]
     rounds: int
@@ -1525,18 +1545,19 @@ def _finish(run: _Run, state: _State, started: float, interrupted: bool) -> Anyt
     seconds = time.perf_counter() - started
     gap = _gap(state.energy, state.bound)
     proven = gap is not None and gap <= run.options.relative_gap
+    stopped: StopReason
     if state.schedule is None:
-        stopped = "interrupted" if interrupted else "no schedule"
+        stopped = StopReason.INTERRUPTED if interrupted else StopReason.NO_SCHEDULE
         status = SolveStatus.INFEASIBLE if run.infeasible else (SolveStatus.NO_SOLUTION)
     else:
         stopped = (
-            "proven optimal"
+            StopReason.PROVEN_OPTIMAL
             if proven
-            else "interrupted"
+            else StopReason.INTERRUPTED
             if interrupted
-            else "round limit"
+            else StopReason.ROUND_LIMIT
             if run.options.max_rounds is not None and run.rounds >= run.options.max_rounds
-            else "time limit"
+            else StopReason.TIME_LIMIT
         )
         status = SolveStatus.OPTIMAL if proven else SolveStatus.FEASIBLE
     result = SolveResult(
@@ -1581,6 +1602,8 @@ def _finish(run: _Run, state: _State, started: float, interrupted: bool) -> Anyt
         else None,
         resolutions=tuple(resolutions),
         notes=tuple(notes),
+        stop_reason=stopped,
+        graph=graph,
     )
     return AnytimeOutcome(
         outcome=outcome,

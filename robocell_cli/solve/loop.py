@@ -669,7 +669,12 @@ def _loop(
             return finished(outcome, StopReason.NO_SCHEDULE, resolutions)
         schedule = interpolate_speeds(cell, outcome.schedule)
         simulation = simulator.run(cell, schedule)
-        outcome = replace(outcome, schedule=schedule, simulation=simulation)
+        outcome = replace(
+            outcome,
+            schedule=schedule,
+            simulation=simulation,
+            energy=replace(outcome.energy, simulated=simulation.energy),
+        )
         new: list[Resolution] = []
         replaced: set[Resolution] = set()
         for collision in simulation.collisions:

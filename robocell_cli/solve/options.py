@@ -27,6 +27,11 @@ TimeBaseline = Literal["fastest-earliest", "solver-first"]
 ExperimentEnergy = Literal["measured", "measured+estimator"]
 """The energy variants of the thesis's protocol: measured profiles, or also the estimator's."""
 
+Method = Literal["loop", "anytime"]
+"""How :func:`robocell_cli.optimise` solves: the simulate-optimise-resolve loop of exact
+MILPs, or the anytime solve for large cells (docs/model.md, "Anytime solve")."""
+
+METHODS = ("loop", "anytime")
 OBJECTIVES = ("energy", "time")
 CUTS_MODES = ("lazy", "all")
 ENERGY_CHOICES = ("auto", "measured", "estimator")
@@ -152,6 +157,9 @@ def check_solver(solver: str) -> None:
         )
 
 
+DEFAULT_MAX_ITERATIONS = 25
+"""Simulate-optimise rounds of the loop at most, by default."""
+
 MIN_SWEEP_STEPS = 2
 """Fewest cycle times of a sweep (``pareto``): its two ends."""
 
@@ -190,7 +198,8 @@ class OptimiseOptions:
     solver
         MILP backend (:func:`~robocell_cli.milp.backends.backend_names`).
     time_limit
-        Solver time limit per MILP, s (``None``: no limit).
+        Solver time limit per MILP, s (``None``: no limit); with ``method="anytime"`` the
+        whole run's.
     gap
         Relative optimality gap, in [0, 1).
     threads
@@ -208,11 +217,19 @@ class OptimiseOptions:
         for cells with robot models, else replay.
     simulator_options
         KEY -> VALUE options of the simulator.
+    method
+        ``loop`` (default): the simulate-optimise-resolve loop of exact MILPs;
+        ``anytime``: for large cells, a schedule fast, improved by large-neighbourhood
+        search within ``time_limit`` (the whole run's), with a proven bound and gap;
+        collisions from the declared zones, energy objective, measured energy data.
+    seed
+        Seed of the anytime search's neighbourhoods (the anytime method only).
 
     Raises
     ------
     OptionsError
-        On a bad value or combination (the message names the options).
+        On a bad value or combination (the message names the options); an option the
+        method would not use is refused, not ignored.
     """
 
     objective: Objective = "energy"
@@ -223,12 +240,18 @@ class OptimiseOptions:
     gap: float = 1e-6
     threads: int = 1
     cuts: CutsMode = "lazy"
-    max_iterations: int = 25
+    max_iterations: int = DEFAULT_MAX_ITERATIONS
     energy: EnergyChoice = "auto"
     simulator: str = "auto"
     simulator_options: Mapping[str, str] = field(default_factory=dict)
+    method: Method = "loop"
+    seed: int = 0
 
     def __post_init__(self) -> None:
+        if self.method not in METHODS:
+            raise OptionsError(
+                f"{{method}} must be loop or anytime, got {_shown(repr(self.method))}", "method"
+            )
         if self.objective not in OBJECTIVES:
             raise OptionsError(
                 f"{{objective}} must be energy or time, got {_shown(repr(self.objective))}",
@@ -262,6 +285,44 @@ class OptimiseOptions:
                 f"{{cuts}} must be lazy or all, got {_shown(repr(self.cuts))}", "cuts"
             )
         check_max_iterations(self.max_iterations)
+        self._check_method()
+
+    def _check_method(self) -> None:
+        """Refuse what the chosen method would not use: none is silently ignored."""
+        if self.method == "loop":
+            if self.seed != 0:
+                raise OptionsError(
+                    "{seed} applies to the anytime method only (the loop is deterministic)",
+                    "seed",
+                )
+            return
+        if self.objective != "energy":
+            raise OptionsError(
+                "the anytime method minimises energy: {objective} time does not apply to it",
+                "objective",
+            )
+        if self.energy == "estimator":
+            raise OptionsError(
+                "the anytime method uses the measured energy data: {energy} estimator does "
+                "not apply to it",
+                "energy",
+            )
+        if self.time_limit is None:
+            raise OptionsError(
+                "the anytime method needs a {time_limit} (the whole run's)", "time_limit"
+            )
+        if self.cuts != "lazy":
+            raise OptionsError(
+                "{cuts} does not apply to the anytime method: it keeps every declared "
+                "collision zone from the start",
+                "cuts",
+            )
+        if self.max_iterations != DEFAULT_MAX_ITERATIONS:
+            raise OptionsError(
+                "{max_iterations} does not apply to the anytime method: it simulates its "
+                "best schedule once, at the end",
+                "max_iterations",
+            )
 
     @property
     def solve_options(self) -> SolveOptions:

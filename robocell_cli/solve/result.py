@@ -26,7 +26,8 @@ Objective = Literal["time", "energy"]
 
 
 class StopReason(StrEnum):
-    """Why the simulate-optimise-resolve loop ended (compares equal to its text)."""
+    """Why an optimisation ended, the loop's or the anytime solve's (compares equal to its
+    text)."""
 
     COLLISION_FREE = "collision-free"
     """The last schedule simulated without collisions: success."""
@@ -40,6 +41,12 @@ class StopReason(StrEnum):
     """Stopped by Ctrl-C or SIGTERM during a solve: the best schedule so far, checked
     against every declared zone, not proven optimal and not simulated
     (:func:`robocell_cli.optimise`, ``robocell optimise --keep-interrupted``)."""
+    PROVEN_OPTIMAL = "proven optimal"
+    """Anytime solve: the best schedule is within the relative gap of the proven bound."""
+    TIME_LIMIT = "time limit"
+    """Anytime solve: the time limit ended the search (the best schedule, a bound, a gap)."""
+    ROUND_LIMIT = "round limit"
+    """Anytime solve: the search solved as many neighbourhoods as it was allowed."""
 
 
 @dataclass(frozen=True)
@@ -130,7 +137,7 @@ class Result:
         Every re-derivation of a derived cycle time, in order (why the time optimum was
         found again, or lengthened by the solvers' tolerance).
     stop_reason
-        Why the loop ended; ``None`` for a single solve.
+        Why the loop or the anytime solve ended; ``None`` for a single solve.
     iterations
         The loop's iterations (MILPs solved), in order.
     simulation

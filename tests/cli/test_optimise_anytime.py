@@ -123,3 +123,30 @@ def test_anytime_names_the_collisions_the_simulator_found(monkeypatch: pytest.Mo
     assert result.exit_code == 1, result.output
     assert "the simulator found 1 collision(s)" in result.stderr
     assert "r0v0:M x r1v0:M on [0.25, 0.375] s" in result.stderr
+
+
+@pytest.mark.parametrize(
+    ("given", "message"),
+    [
+        (["--objective", "time"], "--objective time does not apply to it"),
+        (["--energy", "estimator"], "--energy estimator does not apply to it"),
+        (["--cuts", "all"], "--cuts does not apply to the anytime method"),
+        (["--max-iterations", "3"], "--max-iterations does not apply to the anytime method"),
+    ],
+)
+def test_options_the_anytime_method_would_not_use_are_refused(
+    given: list[str], message: str
+) -> None:
+    """Issue 23, item 2: --anytime dropped --cuts and --max-iterations silently; the
+    options object refuses them (exit 2, the flag named), before any work."""
+    result = runner.invoke(
+        app, ["optimise", str(example("figure-2-1")), "--anytime", "--time-limit", "5", *given]
+    )
+    assert result.exit_code == 2, result.output
+    assert result.stderr.startswith("error: ") and message in result.stderr
+
+
+def test_seed_without_anytime_is_refused() -> None:
+    result = runner.invoke(app, ["optimise", str(example("figure-2-1")), "--seed", "3"])
+    assert result.exit_code == 2
+    assert "error: --seed applies to the anytime method only" in result.stderr
