@@ -161,7 +161,8 @@ def batch(
         SolverChoice, typer.Option("--solver", help="MILP backend.")
     ] = DEFAULTS.solver,
     time_limit: Annotated[
-        float | None, typer.Option("--time-limit", help="Solver time limit per MILP, s.")
+        float | None,
+        typer.Option("--time-limit", help="Time limit of each job (its whole run), s."),
     ] = DEFAULTS.time_limit,
     quiet: Annotated[
         bool,

@@ -55,6 +55,7 @@ SolverName = Annotated[SolverChoice, typer.Option("--solver", help="MILP backend
 """``--solver`` of the commands that optimise (default: ``OptimiseOptions().solver``)."""
 
 TimeLimit = Annotated[
-    float | None, typer.Option("--time-limit", help="Solver time limit per MILP, s.")
+    float | None,
+    typer.Option("--time-limit", help="Time limit of each optimisation (its whole run), s."),
 ]
 """``--time-limit`` of the studies (default: ``OptimiseOptions().time_limit``)."""

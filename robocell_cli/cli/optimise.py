@@ -69,7 +69,7 @@ def optimise(
     time_limit: Annotated[
         float | None,
         typer.Option(
-            "--time-limit", help="Solver time limit per MILP, s (with --anytime: the whole run)."
+            "--time-limit", help="Time limit of the whole run, s (every MILP gets what is left)."
         ),
     ] = DEFAULTS.time_limit,
     gap: Annotated[float, typer.Option("--gap", help="Relative optimality gap.")] = DEFAULTS.gap,

@@ -53,8 +53,7 @@ def pareto(
         float | None,
         typer.Option(
             "--time-limit",
-            help="Solver time limit, s: per MILP; with --anytime, of each step's whole "
-            "anytime solve (the sweep takes up to --steps times it).",
+            help="Time limit of each step's whole run, s (the sweep takes up to --steps times it).",
         ),
     ] = DEFAULTS.time_limit,
     cycle: Annotated[

@@ -63,12 +63,34 @@ class SolveOptions:
         Solver threads (1: deterministic). Ignored by ``highs``.
     seed
         Random seed.
+    deadline
+        ``time.perf_counter()`` by which a run of many solves must end (``None``: none);
+        each solve gets the time left, at most ``time_limit``
+        (:meth:`seconds_for_a_solve`).
     """
 
     time_limit: float | None = 60.0
     relative_gap: float = 1e-6
     threads: int = 1
     seed: int = 0
+    deadline: float | None = None
+
+    def seconds_for_a_solve(self) -> float | None:
+        """The time limit of the next solve, s: ``time_limit``, cut to the time left
+        before ``deadline`` (at least :data:`LEAST_SOLVE_SECONDS`, so that a solve
+        started just before it still reads its model and reports)."""
+        if self.deadline is None:
+            return self.time_limit
+        left = max(self.deadline - time.perf_counter(), LEAST_SOLVE_SECONDS)
+        return left if self.time_limit is None else min(self.time_limit, left)
+
+    def out_of_time(self) -> bool:
+        """Whether the ``deadline`` has passed."""
+        return self.deadline is not None and time.perf_counter() >= self.deadline
+
+
+LEAST_SOLVE_SECONDS = 0.01
+"""Shortest time limit a solve is given, s."""
 
 
 class Backend(Protocol):
@@ -421,8 +443,9 @@ class MathOptBackend:
             random_seed=options.seed,
             enable_output=False,
         )
-        if options.time_limit is not None:
-            params.time_limit = datetime.timedelta(seconds=options.time_limit)
+        seconds = options.seconds_for_a_solve()
+        if seconds is not None:
+            params.time_limit = datetime.timedelta(seconds=seconds)
         if self._supports_threads:
             params.threads = options.threads
         if self._solver_type == "GSCIP":

@@ -233,12 +233,18 @@ def run_loop(
     computes from the cell after them, or else with the cell's measured profiles; the
     result carries that model.
 
+    ``options.time_limit`` is the whole run's (every MILP gets what is left of it, and the
+    loop stops with ``time limit`` when none is left and collisions remain).
+
     Raises
     ------
     OptionsError
         If ``max_iterations`` is less than 1.
     """
     check_max_iterations(max_iterations)
+    if options is not None and options.time_limit is not None and options.deadline is None:
+        # the time limit is the whole run's: every MILP gets what is left of it
+        options = replace(options, deadline=time.perf_counter() + options.time_limit)
     say = progress or (lambda _msg: None)
     given_cell = cell
     cell = complete_measurements(cell, simulator)
@@ -720,4 +726,6 @@ def _loop(
         if not new:
             return finished(outcome, StopReason.UNRESOLVABLE_COLLISION, resolutions)
         resolutions = [r for r in (*resolutions, *new) if r not in replaced]
+        if options is not None and options.out_of_time():
+            return finished(outcome, StopReason.TIME_LIMIT, resolutions)
     return finished(outcome, StopReason.ITERATION_LIMIT, resolutions)

@@ -198,8 +198,8 @@ class OptimiseOptions:
     solver
         MILP backend (:func:`~robocell_cli.milp.backends.backend_names`).
     time_limit
-        Solver time limit per MILP, s (``None``: no limit); with ``method="anytime"`` the
-        whole run's.
+        Time limit of the whole run, s (``None``: no limit): every MILP of the loop gets
+        what is left of it, and so does the anytime solve's every phase.
     gap
         Relative optimality gap, in [0, 1).
     threads

@@ -44,7 +44,8 @@ class StopReason(StrEnum):
     PROVEN_OPTIMAL = "proven optimal"
     """Anytime solve: the best schedule is within the relative gap of the proven bound."""
     TIME_LIMIT = "time limit"
-    """Anytime solve: the time limit ended the search (the best schedule, a bound, a gap)."""
+    """The run's time limit ended it: the anytime solve's search (the best schedule, a
+    bound, a gap), or the loop with collisions still found (as at the iteration limit)."""
     ROUND_LIMIT = "round limit"
     """Anytime solve: the search solved as many neighbourhoods as it was allowed."""
 

@@ -149,7 +149,7 @@ class Job:
     solver
         MILP backend name.
     time_limit
-        Solver time limit per MILP, s (``None``: no limit).
+        Time limit of each job's whole run, s (``None``: no limit).
     source
         The cell file's text, when it was read beforehand (for workers that do not share
         the file system); ``None`` reads ``cell``.

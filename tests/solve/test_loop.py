@@ -112,3 +112,41 @@ def test_fewer_than_one_round_is_an_options_error(rounds: int) -> None:
     cell = load_cell(example("figure-2-1"))
     with pytest.raises(OptionsError, match="max_iterations must be at least 1"):
         run_loop(cell, ReplaySimulator(), max_iterations=rounds)
+
+
+def test_the_time_limit_is_the_whole_run_s() -> None:
+    """Issue 23, item 2: ``time_limit`` bounds the whole loop, not each MILP.  body-welding
+    needs a second time round (its first schedule has 6 collisions); with a simulator that
+    takes 0.6 s a run and a 0.5-s limit, the loop stops after the first round with
+    ``time limit`` and the collisions it found; with 60 s it ends collision-free."""
+    import time
+
+    import robocell_cli as rc
+    from robocell_cli.solve.result import StopReason
+
+    class SlowReplay(ReplaySimulator):
+        def run(self, cell, schedule):  # type: ignore[no-untyped-def]
+            time.sleep(0.6)
+            return super().run(cell, schedule)
+
+    cell = load_cell(example("body-welding"))
+    stopped = rc.optimise(cell, rc.OptimiseOptions(time_limit=0.5), simulator=SlowReplay())
+    assert stopped.stop_reason == StopReason.TIME_LIMIT == "time limit"
+    assert len(stopped.iterations) == 1 and len(stopped.collisions) == 6
+    assert stopped.failure_reasons() == ["time limit: 6 collision(s) remain after 1 iteration(s)"]
+    done = rc.optimise(cell, rc.OptimiseOptions(time_limit=60.0), simulator=SlowReplay())
+    assert done.stop_reason == StopReason.COLLISION_FREE and len(done.iterations) == 3
+
+
+def test_a_solve_gets_the_time_left_of_the_run() -> None:
+    import time
+
+    from robocell_cli.milp.backends import LEAST_SOLVE_SECONDS, SolveOptions
+
+    assert SolveOptions(time_limit=60.0).seconds_for_a_solve() == 60.0
+    soon = SolveOptions(time_limit=60.0, deadline=time.perf_counter() + 5.0)
+    left = soon.seconds_for_a_solve()
+    assert left is not None and 4.0 < left <= 5.0 and not soon.out_of_time()
+    past = SolveOptions(time_limit=60.0, deadline=time.perf_counter() - 1.0)
+    assert past.seconds_for_a_solve() == LEAST_SOLVE_SECONDS and past.out_of_time()
+    assert SolveOptions(time_limit=None, deadline=time.perf_counter() + 5.0).seconds_for_a_solve()
