@@ -330,3 +330,48 @@ def test_check_checks_every_declared_zone_by_default() -> None:
     assert zone_free.schedule is not None
     assert not rc.check(cell, zone_free.schedule).ok
     assert rc.check(cell, zone_free.schedule, all_zones=False).ok
+
+
+def test_a_cell_built_from_the_exported_types() -> None:
+    """Issue 23, item 3: ``rc.Cell``, ``rc.Robot``, ``rc.Vertex``, ... build the cell of
+    docs/api.md's example in code; it equals the one from a dict, and at 6 s its energy is
+    by hand E(4 s) + 2 s of waiting = (100 + 400/4) J + 2 s * 50 W = 300 J."""
+    built = rc.Cell(
+        name="in-code",
+        robots=[
+            rc.Robot(
+                name="R",
+                vertices=[
+                    rc.Vertex(
+                        name="move",
+                        movement=rc.DurationBounds(min=2.0, max=4.0),
+                        energy_profile={0: 100.0, -1: 400.0},
+                        wait_power=rc.WaitPower(before=50.0, after=50.0),
+                    )
+                ],
+            )
+        ],
+    )
+    from_dict = rc.cell_from_dict(
+        {
+            "name": "in-code",
+            "robots": [
+                {
+                    "name": "R",
+                    "vertices": [
+                        {
+                            "name": "move",
+                            "movement": {"min": 2.0, "max": 4.0},
+                            "energy_profile": {"0": 100.0, "-1": 400.0},
+                            "wait_power": {"before": 50.0, "after": 50.0},
+                        }
+                    ],
+                }
+            ],
+        }
+    )
+    assert built == from_dict
+    result = rc.optimise(built, rc.OptimiseOptions(cycle=6.0))
+    assert result.energy.evaluated == pytest.approx(300.0, rel=1e-6)
+    for name in ("Path", "Position", "Link", "CollisionZone", "PhaseRef", "Sample"):
+        assert name in rc.__all__ and getattr(rc, name).__module__ == "robocell_cli.cell.model"
