@@ -632,3 +632,46 @@ def test_skoda_energies_unchanged_by_alternatives(name: str, milp_j: float) -> N
     outcome = optimise_energy(graph, 55.84, (), solver="highs")
     assert outcome.check is not None and outcome.check.ok
     assert outcome.energy.milp == pytest.approx(milp_j, abs=1.0)
+
+
+@pytest.mark.parametrize("suffix", [".xz", ".gz", ".bz2"])
+def test_a_compressed_dataset_is_read_as_the_plain_one(suffix: str, tmp_path: Path) -> None:
+    """The field ships its datasets as ``.xml.xz``: xz, gzip and bzip2 files are
+    decompressed (told by their first bytes) and give the same cells as the plain file,
+    named without ``.xml`` and the suffix."""
+    import bz2
+    import gzip
+    import lzma
+
+    compress = {".xz": lzma.compress, ".gz": gzip.compress, ".bz2": bz2.compress}[suffix]
+    plain = FIXTURES / "two-instances.xml"
+    packed = tmp_path / f"two-instances.xml{suffix}"
+    packed.write_bytes(compress(plain.read_bytes()))
+    cells = import_bukata(packed)
+    # the same cells but for the description, which names the file read
+    assert [c.model_copy(update={"description": ""}) for c in cells] == [
+        c.model_copy(update={"description": ""}) for c in import_bukata(plain)
+    ]
+    assert [c.name for c in cells] == ["two-instances-1", "two-instances-2"]
+    assert f"two-instances.xml{suffix}" in cells[0].description
+
+
+def test_compressed_content_over_the_input_limit_is_refused(tmp_path: Path) -> None:
+    """A small xz file whose content is over the limit (a 'bomb') is refused once the
+    limit is passed, not expanded whole."""
+    import lzma
+
+    from robocell_cli.io import InputTooLargeError, input_limit
+
+    bomb = tmp_path / "bomb.xml.xz"
+    bomb.write_bytes(lzma.compress(b" " * 5_000_000))
+    assert bomb.stat().st_size < 10_000
+    with input_limit(1_000_000), pytest.raises(InputTooLargeError, match="xz content"):
+        import_bukata(bomb)
+
+
+def test_a_corrupt_compressed_file_is_a_located_error(tmp_path: Path) -> None:
+    broken = tmp_path / "broken.xml.xz"
+    broken.write_bytes(b"\xfd7zXZ\x00" + b"\x00" * 40)
+    with pytest.raises(InputError, match=r"cannot decompress \(xz\)"):
+        import_bukata(broken)

@@ -33,6 +33,9 @@ declaration (``<!DOCTYPE``, ``<!ENTITY``) are refused, so no entity is ever expa
 
 from __future__ import annotations
 
+import bz2
+import lzma
+import zlib
 from pathlib import Path
 
 from robocell_cli.cell.load import InputError, Problem
@@ -52,6 +55,7 @@ from robocell_cli.importers.bukata.xmltree import (
     parse_xml,
     safe_name,
 )
+from robocell_cli.io import InputTooLargeError, current_input_limit
 from robocell_cli.io import read_bytes as read_within_limit
 
 __all__ = [
@@ -68,16 +72,57 @@ __all__ = [
 # -- entry points ------------------------------------------------------------------------
 
 
+_COMPRESSED = {
+    b"\xfd7zXZ\x00": "xz",
+    b"\x1f\x8b": "gzip",
+    b"BZh": "bzip2",
+}
+"""Magic bytes of the compressions the datasets are shipped in (the field's `.xml.xz`)."""
+
+COMPRESSED_SUFFIXES = (".xz", ".gz", ".bz2")
+"""File name endings of compressed datasets (dropped, with ``.xml``, from the cells' names)."""
+
+
 def read_bytes(path: Path) -> bytes:
-    """Read a dataset file within the input limit (:func:`robocell_cli.io.read_bytes`).
+    """Read a dataset file within the input limit (:func:`robocell_cli.io.read_bytes`),
+    decompressing an xz, gzip or bzip2 file (told by its first bytes) within the same
+    limit: a file whose content is larger than it is refused before more is expanded.
 
     Raises
     ------
     InputError
-        If it cannot be read; an :class:`~robocell_cli.io.InputTooLargeError` if it is
-        larger than the input limit (a pipe or device is read up to one byte past it).
+        If it cannot be read or decompressed; an
+        :class:`~robocell_cli.io.InputTooLargeError` if it or its content is larger than
+        the input limit (a pipe or device is read up to one byte past it).
     """
-    return read_within_limit(path)
+    raw = read_within_limit(path)
+    kind = next((k for magic, k in _COMPRESSED.items() if raw.startswith(magic)), None)
+    if kind is None:
+        return raw
+    limit = current_input_limit()
+    try:
+        if kind == "xz":
+            data = lzma.LZMADecompressor().decompress(raw, max_length=limit + 1)
+        elif kind == "bzip2":
+            data = bz2.BZ2Decompressor().decompress(raw, max_length=limit + 1)
+        else:
+            data = zlib.decompressobj(16 + zlib.MAX_WBITS).decompress(raw, limit + 1)
+    except (lzma.LZMAError, OSError, zlib.error, EOFError) as exc:
+        raise InputError(
+            [Problem(str(path), None, None, "", f"cannot decompress ({kind}): {exc}")]
+        ) from None
+    if len(data) > limit:
+        raise InputTooLargeError(f"{path} (its {kind} content)", limit, None)
+    return data
+
+
+def dataset_stem(path: Path) -> str:
+    """The base of the cells' names: the file name without ``.xml`` and a compression
+    suffix (``medium_cells_dev.xml.xz`` -> ``medium_cells_dev``)."""
+    name = path.name
+    for suffix in COMPRESSED_SUFFIXES:
+        name = name.removesuffix(suffix)
+    return Path(name).stem
 
 
 def cells_from_xml(data: bytes, file: str = "<string>", stem: str = "bukata") -> list[Cell]:
@@ -134,7 +179,9 @@ def import_bukata(path: str | Path) -> list[Cell]:
     Parameters
     ----------
     path
-        The ``.xml`` file; its stem names the cells (``STEM`` or ``STEM-K``).
+        The ``.xml`` file, or one compressed with xz, gzip or bzip2 (``.xml.xz``); its
+        name without ``.xml`` and the compression's suffix names the cells (``STEM`` or
+        ``STEM-K``).
 
     Returns
     -------
@@ -147,4 +194,4 @@ def import_bukata(path: str | Path) -> list[Cell]:
         See :func:`cells_from_xml`; also for a file that cannot be read.
     """
     path = Path(path)
-    return cells_from_xml(read_bytes(path), str(path), path.stem)
+    return cells_from_xml(read_bytes(path), str(path), dataset_stem(path))
