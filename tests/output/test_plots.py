@@ -700,3 +700,26 @@ def test_pareto_draws_the_proven_bounds_dashed_and_says_which_is_which() -> None
         "proven lower bound of the MILP energy",
     ]
     assert plots.pareto([(12.0, 58000.0)]).axes[0].get_legend() is None  # exact: no legend
+
+
+def test_a_legend_of_many_collisions_fits_the_figure() -> None:
+    """A generated 12-robot cell (300 zones) at full speed has 13 collisions whose
+    descriptions are too long for four legend columns in a 10-inch figure (the first
+    and last columns were cut off at its edges): the legend takes as many columns as fit,
+    and lies within the saved figure."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    import robocell_cli as rc
+    from benchmarks.generate import make_cell
+
+    cell = rc.cell_from_dict(make_cell(12, 25, 24, 300, 1))
+    run = rc.simulate(cell)
+    assert len(run.result.collisions) == 13
+    fig = plots.gantt(build_graph(run.cell), run.schedule, run.result.collisions)
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    (legend,) = fig.legends
+    box = legend.get_window_extent(canvas.get_renderer())
+    assert box.x0 >= 0.0 and box.x1 <= fig.get_figwidth() * fig.dpi
+    texts = [t.get_text() for t in legend.get_texts()]
+    assert sum(t.startswith("C") and ": " in t for t in texts) == 12 and "and 1 more" in texts

@@ -23,6 +23,7 @@ from robocell_cli.output.plots.style import (
     PURPLE,
     SKY,
     YELLOW,
+    legend_below,
     style,
     tag,
 )
@@ -328,5 +329,5 @@ def gantt(
             if len(collisions) > len(shown):
                 more = len(collisions) - len(shown)
                 handles.append(Patch(visible=False, label=f"and {more} more"))
-        fig.legend(handles=handles, loc="outside lower center", ncols=4, frameon=False)
+        legend_below(fig, handles)
     return fig

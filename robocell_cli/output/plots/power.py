@@ -13,7 +13,7 @@ from matplotlib.figure import Figure
 
 from robocell_cli.cell.graph import CellGraph
 from robocell_cli.energy.sources import VertexEnergy
-from robocell_cli.output.plots.style import BLACK, ROBOT_COLOURS, style, tag
+from robocell_cli.output.plots.style import BLACK, ROBOT_COLOURS, legend_below, style, tag
 from robocell_cli.schedule import Schedule
 from robocell_cli.schedule.energy import FloatArray, power_curve
 
@@ -104,7 +104,5 @@ def power(graph: CellGraph, schedule: Schedule, energies: Mapping[int, VertexEne
         ax.set_title(
             f"{schedule.cell}: power over one cycle of {omega:.6g} s, {curve.energy():.6g} J"
         )
-        fig.legend(
-            handles, labels, loc="outside lower center", ncols=min(len(handles), 5), frameon=False
-        )
+        legend_below(fig, handles, labels, most=5)
     return fig

@@ -12,7 +12,16 @@ from matplotlib.lines import Line2D
 
 from robocell_cli.cell.graph import CellGraph
 from robocell_cli.energy.sources import PathEnergy, VertexEnergy
-from robocell_cli.output.plots.style import BLACK, BLUE, GREY, VERMILLION, padded, style, tag
+from robocell_cli.output.plots.style import (
+    BLACK,
+    BLUE,
+    GREY,
+    VERMILLION,
+    legend_below,
+    padded,
+    style,
+    tag,
+)
 from robocell_cli.schedule import Schedule
 
 
@@ -141,7 +150,7 @@ def profiles(
             handles.append(
                 Line2D([], [], color=VERMILLION, marker="D", linestyle="none", label="chosen")
             )
-        fig.legend(handles=handles, loc="outside lower center", ncols=len(handles), frameon=False)
+        legend_below(fig, handles, most=len(handles))
     return fig
 
 

@@ -7,12 +7,14 @@ Colours come from the colour-blind-safe Okabe-Ito palette.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from typing import Any
 
 import matplotlib as mpl
 from matplotlib.artist import Artist
+from matplotlib.figure import Figure
+from matplotlib.legend import Legend
 from matplotlib.typing import RcKeyType
 
 STYLE: dict[RcKeyType, Any] = {
@@ -102,3 +104,27 @@ def padded(lo: float, hi: float, fraction: float) -> tuple[float, float]:
     span = hi - lo
     pad = fraction * span if span > 0 else max(abs(hi), 1.0) * fraction
     return lo - pad, hi + pad
+
+
+def legend_below(
+    fig: Figure, handles: Sequence[Artist], labels: Sequence[str] | None = None, most: int = 4
+) -> Legend:
+    """A legend under the axes in as many columns (at most ``most``) as fit the figure's
+    width, so that no entry is cut off at its edges (long collision descriptions take
+    fewer columns).  Widths are measured with the Agg renderer the figures are saved
+    with."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
+    renderer = canvas.get_renderer()
+    width = fig.get_figwidth() * fig.dpi
+    texts = list(labels) if labels is not None else [str(h.get_label()) for h in handles]
+    columns = max(1, min(most, len(handles)))
+    while True:
+        legend = fig.legend(
+            handles, texts, loc="outside lower center", ncols=columns, frameon=False
+        )
+        if columns == 1 or legend.get_window_extent(renderer).width <= width:
+            return legend
+        legend.remove()
+        columns -= 1
