@@ -546,6 +546,10 @@ SPECS: dict[tuple[str, str], Run | Skip] = {
         "docs/plots.md",
         "robocell simulate cells/body-welding.yaml --plot docs/plots-body-welding-collisions.png",
     ): Run(verify=lambda tmp, done, block: _wrote(tmp, "docs/plots-body-welding-collisions", 1)),
+    (
+        "docs/plots.md",
+        "robocell simulate c12.yaml --plot docs/plots-12-robots-collisions.png",
+    ): Run(verify=lambda tmp, done, block: _wrote(tmp, "docs/plots-12-robots-collisions", 1)),
     ("docs/plots.md", "robocell generate --robots 12 --seed 3 --out gen"): Skip(
         why="a 40-s anytime solve of a 12-robot cell whose time limit binds (the picture "
         "differs from run to run) and six pages of profiles: tests/output/test_plots.py "

@@ -29,15 +29,20 @@ class BuiltModel:
     resolutions: tuple[Resolution, ...]
 
 
+def robot_cycle_lower_bounds(graph: CellGraph) -> dict[str, float]:
+    """Each robot's (and entity's) shortest own cycle, s: its vertices' shortest movements
+    and minimal post-waits one after another; no cycle time of the cell is shorter than
+    any of them."""
+    return {
+        robot.name: sum(graph.vertices[i].dm_min + graph.vertices[i].dw_min for i in robot.vertices)
+        for robot in graph.robots
+    }
+
+
 def cycle_time_lower_bound(graph: CellGraph) -> float:
-    """A valid lower bound on omega: the longest robot's minimal durations and waits, s."""
-    best = 0.0
-    for robot in graph.robots:
-        best = max(
-            best,
-            sum(graph.vertices[i].dm_min + graph.vertices[i].dw_min for i in robot.vertices),
-        )
-    return best
+    """A valid lower bound on omega: the longest robot's minimal durations and waits, s
+    (the largest of :func:`robot_cycle_lower_bounds`)."""
+    return max(robot_cycle_lower_bounds(graph).values(), default=0.0)
 
 
 def cycle_time_upper_bound(graph: CellGraph, resolutions: int = 0) -> float:

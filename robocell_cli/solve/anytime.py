@@ -94,7 +94,12 @@ from robocell_cli.milp.backends import (
     SolveOptions,
     get_backend,
 )
-from robocell_cli.milp.build import BuiltModel, build_energy_milp, build_time_milp
+from robocell_cli.milp.build import (
+    BuiltModel,
+    build_energy_milp,
+    build_time_milp,
+    robot_cycle_lower_bounds,
+)
 from robocell_cli.milp.extract import read_schedule
 from robocell_cli.milp.model import Constraint, Expr, LinearModel
 from robocell_cli.milp.result import SolveResult, SolveStatus
@@ -278,6 +283,10 @@ class AnytimeOutcome:
         The signal that stopped the run (``signal.SIGINT`` or ``signal.SIGTERM``, received
         in the main thread), else ``None`` (an :class:`Interrupt` set by the caller, or not
         interrupted).
+    cycle_lower_bound
+        Without a schedule: ``(robot, s)``, the robot whose shortest own cycle (its
+        shortest movements and minimal waits) is the longest, a proven lower bound on every
+        cycle time of the cell (:func:`~robocell_cli.milp.build.robot_cycle_lower_bounds`).
     """
 
     outcome: Result
@@ -291,6 +300,7 @@ class AnytimeOutcome:
     notes: list[str] = field(default_factory=list)
     failure: str = ""
     stop_signal: int | None = None
+    cycle_lower_bound: tuple[str, float] | None = None
 
     @property
     def energy(self) -> float | None:
@@ -1616,4 +1626,7 @@ def _finish(run: _Run, state: _State, started: float, interrupted: bool) -> Anyt
         graph=graph,
         notes=list(run.notes),
         failure=run.failure,
+        cycle_lower_bound=None
+        if state.schedule is not None
+        else max(robot_cycle_lower_bounds(graph).items(), key=lambda item: item[1]),
     )

@@ -299,3 +299,21 @@ def test_bad_anytime_options_are_refused_naming_the_field(
 
 def test_anytime_options_take_the_construction_alone() -> None:
     assert AnytimeOptions(max_rounds=0).max_rounds == 0  # construction, no neighbourhood
+
+
+def test_without_a_schedule_the_run_states_the_proven_cycle_bound() -> None:
+    """Issue 24, item 2: a run that ends with no schedule (here interrupted before its
+    first solve) states the robot whose own shortest cycle bounds every cycle time:
+    figure-2-1's C, 5 + 2 + 3 = 10 s by hand; a run with a schedule states none."""
+    from tests.conftest import example
+
+    graph = build_graph(load_cell(example("figure-2-1")))
+    interrupt = Interrupt()
+    interrupt.interrupt()
+    stopped = optimise_anytime(
+        graph, 13.0, None, AnytimeOptions(time_limit=10.0, threads=1), interrupt=interrupt
+    )
+    assert stopped.outcome.schedule is None
+    assert stopped.cycle_lower_bound == ("C", pytest.approx(10.0))
+    done = optimise_anytime(graph, 13.0, None, AnytimeOptions(time_limit=10.0, threads=1))
+    assert done.outcome.schedule is not None and done.cycle_lower_bound is None
