@@ -558,9 +558,9 @@ SPECS: dict[tuple[str, str], Run | Skip] = {
     (
         "docs/plots.md",
         "robocell pareto gen/generated-R12-3.yaml --anytime --cycle 66.053413 --steps 4 "
-        "--relax 15 --time-limit 30 --plot docs/plots-12-robots.pareto.png",
+        "--relax 15 --time-limit 40 --plot docs/plots-12-robots.pareto.png",
     ): Skip(
-        why="four 30-s anytime solves of the 12-robot cell above whose time limits bind; "
+        why="four 40-s anytime solves of the 12-robot cell above whose time limits bind; "
         "tests/cli/test_pareto.py runs pareto --anytime --plot on figure-2-1 against the "
         "exact sweep"
     ),
