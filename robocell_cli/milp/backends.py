@@ -94,12 +94,20 @@ LEAST_SOLVE_SECONDS = 0.01
 
 
 class Backend(Protocol):
-    """A MILP solver."""
+    """A MILP solver.
+
+    Every backend takes the solve's :class:`SolveHooks` (interrupt, progress, hint, bound
+    overrides, node limit): a backend that cannot honour one must still accept it, so that
+    no caller has to know which backend it has (a registered backend that dropped the
+    interrupt would run on after Ctrl-C).
+    """
 
     name: str
 
-    def solve(self, model: LinearModel, options: SolveOptions) -> SolveResult:
-        """Solve ``model`` within ``options``."""
+    def solve(
+        self, model: LinearModel, options: SolveOptions, hooks: SolveHooks | None = None
+    ) -> SolveResult:
+        """Solve ``model`` within ``options``, with ``hooks`` (``None``: none)."""
         ...
 
 

@@ -89,7 +89,6 @@ from robocell_cli.errors import OptionsError
 from robocell_cli.milp.backends import (
     DEFAULT_BACKEND,
     Interrupt,
-    MathOptBackend,
     SolveHooks,
     SolveOptions,
     get_backend,
@@ -811,10 +810,8 @@ class _Run:
             threads=1,
             seed=self.options.seed,
         )
-        if isinstance(self.backend, MathOptBackend):
-            hooks.interrupt = interrupt or self.interrupt
-            return self.backend.solve(model, options, hooks)
-        return self.backend.solve(model, options)
+        hooks.interrupt = interrupt or self.interrupt
+        return self.backend.solve(model, options, hooks)
 
     # ---- 1. cycle time
 

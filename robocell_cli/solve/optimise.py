@@ -22,7 +22,6 @@ from robocell_cli.milp.backends import (
     DEFAULT_BACKEND,
     Backend,
     Interrupt,
-    MathOptBackend,
     ProgressHook,
     SolveHooks,
     SolveInterrupted,
@@ -71,16 +70,14 @@ def _solve(
     """``backend.solve(model, options)``; on an interrupt, :class:`InterruptedWithBest` with
     ``finish`` of the best solution so far.
 
-    ``interrupt`` (a MathOpt backend's hook) stops the solve from another thread: it then
+    ``interrupt`` (a hook every backend takes) stops the solve from another thread: it then
     returns its best solution so far (status ``feasible`` or ``no_solution``), no exception.
     ``on_progress`` is called with (best objective, best bound) as they change (SCIP).
     """
     try:
-        hooked = interrupt is not None or on_progress is not None
-        if hooked and isinstance(backend, MathOptBackend):
-            hooks = SolveHooks(interrupt=interrupt, on_progress=on_progress)
-            return backend.solve(model, options, hooks)
-        return backend.solve(model, options)
+        return backend.solve(
+            model, options, SolveHooks(interrupt=interrupt, on_progress=on_progress)
+        )
     except SolveInterrupted as exc:
         if isinstance(exc, InterruptedWithBest):
             raise

@@ -134,3 +134,34 @@ def test_model_proto_matches_mathopt_built_term_by_term() -> None:
     reference.maximize(sum(k * xs[i] for i, k in model.objective.terms.items()) + 4.25)
 
     assert _model_proto(model, bounds) == reference.export_model()
+
+
+def test_a_registered_backend_gets_the_hooks_too(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Issue 23, item 4: the hooks are part of the Backend protocol; a registered backend
+    that is not a MathOpt one (a wrapper here) gets the anytime run's interrupt with every
+    solve (the run used to test ``isinstance(MathOptBackend)`` and drop them), and its
+    answer is the wrapped solver's (the run proves figure-2-1's optimum)."""
+    from robocell_cli.cell.graph import build_graph
+    from robocell_cli.cell.load import load_cell
+    from robocell_cli.milp import backends
+    from robocell_cli.solve.anytime import AnytimeOptions, optimise_anytime
+    from tests.conftest import example
+
+    inner = backends.get_backend("scip")
+    seen: list[object] = []
+
+    class Wrapped:
+        name = "wrapped"
+
+        def solve(self, model, options, hooks=None):  # type: ignore[no-untyped-def]
+            seen.append(hooks)
+            return inner.solve(model, options, hooks)
+
+    monkeypatch.setattr(backends, "_BACKENDS", dict(backends._BACKENDS))
+    backends.register_backend("wrapped", Wrapped)
+    graph = build_graph(load_cell(example("figure-2-1")))
+    run = optimise_anytime(
+        graph, 13.0, None, AnytimeOptions(time_limit=30.0, threads=1, solver="wrapped")
+    )
+    assert seen and all(getattr(h, "interrupt", None) is not None for h in seen)
+    assert run.stopped == "proven optimal"
