@@ -43,6 +43,12 @@ def test_optimise_with_the_anytime_method_is_the_anytime_run() -> None:
     assert exact.energy.simulated is not None
     # the same schedule simulated the same way (the replay simulator): within the gap
     assert result.energy.simulated == pytest.approx(exact.energy.simulated, rel=1e-6)
+    # its search travels with it: the last change is the optimum proven
+    assert exact.search is None and result.search is not None
+    assert result.search.first_feasible_seconds is not None and result.search.history
+    last = result.search.history[-1]
+    assert last.energy == pytest.approx(result.energy.milp, rel=1e-9)
+    assert last.gap is not None and last.gap <= 1e-6
     doc = result.to_dict()
     assert doc["stopped"] == "proven optimal" and doc["cell"] == "figure-2-1"
     assert result.schedule is not None

@@ -120,7 +120,14 @@ from robocell_cli.solve.options import (
     check_solver,
     check_time_limit,
 )
-from robocell_cli.solve.result import EnergyFigures, Result, StopReason
+from robocell_cli.solve.result import (
+    EnergyFigures,
+    Progress,
+    Result,
+    SearchRecord,
+    StopReason,
+)
+from robocell_cli.solve.result import relative_gap as _gap
 
 _log = logging.getLogger(__name__)
 
@@ -226,25 +233,6 @@ class AnytimeOptions:
         check_at_least(self.max_free, 1, "max_free")
 
 
-@dataclass(frozen=True)
-class Progress:
-    """The state of the run when the incumbent or the bound changed.
-
-    ``energy`` and ``bound`` are MILP objectives (J: movements by their tangent cuts plus
-    waits), so the gap compares like with like.
-    """
-
-    seconds: float
-    energy: float | None
-    bound: float | None
-    source: str
-
-    @property
-    def gap(self) -> float | None:
-        """(energy - bound) / energy, or ``None`` while either is unknown."""
-        return _gap(self.energy, self.bound)
-
-
 ProgressCallback = Callable[[Progress], None]
 
 
@@ -316,12 +304,6 @@ class AnytimeOutcome:
     def gap(self) -> float | None:
         """Relative gap of the best schedule to the bound."""
         return _gap(self.energy, self.bound)
-
-
-def _gap(energy: float | None, bound: float | None) -> float | None:
-    if energy is None or bound is None or math.isnan(energy) or math.isnan(bound):
-        return None
-    return max(energy - bound, 0.0) / max(abs(energy), 1e-9)
 
 
 # --------------------------------------------------------------------------------------
@@ -1611,6 +1593,12 @@ def _finish(run: _Run, state: _State, started: float, interrupted: bool) -> Anyt
         notes=tuple(notes),
         stop_reason=stopped,
         graph=graph,
+        search=SearchRecord(
+            rounds=run.rounds,
+            improvements=run.improvements,
+            first_feasible_seconds=state.first_feasible,
+            history=tuple(state.history),
+        ),
     )
     return AnytimeOutcome(
         outcome=outcome,

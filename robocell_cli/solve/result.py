@@ -50,6 +50,55 @@ class StopReason(StrEnum):
     """Anytime solve: the search solved as many neighbourhoods as it was allowed."""
 
 
+def relative_gap(energy: float | None, bound: float | None) -> float | None:
+    """(energy - bound) / energy, at least 0, or ``None`` while either is unknown (NaN)."""
+    if energy is None or bound is None or math.isnan(energy) or math.isnan(bound):
+        return None
+    return max(energy - bound, 0.0) / max(abs(energy), 1e-9)
+
+
+@dataclass(frozen=True)
+class Progress:
+    """The state of an anytime run when the incumbent or the bound changed.
+
+    ``seconds`` from the start; ``energy`` and ``bound`` are MILP objectives (J: movements
+    by their tangent cuts plus waits), so the gap compares like with like; ``source`` says
+    which step found it.
+    """
+
+    seconds: float
+    energy: float | None
+    bound: float | None
+    source: str
+
+    @property
+    def gap(self) -> float | None:
+        """(energy - bound) / energy, or ``None`` while either is unknown."""
+        return relative_gap(self.energy, self.bound)
+
+
+@dataclass(frozen=True)
+class SearchRecord:
+    """How an anytime run's search went (:attr:`Result.search`).
+
+    Attributes
+    ----------
+    rounds
+        Neighbourhoods solved.
+    improvements
+        How many of them improved the incumbent.
+    first_feasible_seconds
+        Time from the start to the first collision-free schedule, s (``None``: none).
+    history
+        Every change of incumbent or bound, in order.
+    """
+
+    rounds: int
+    improvements: int
+    first_feasible_seconds: float | None
+    history: tuple[Progress, ...] = ()
+
+
 @dataclass(frozen=True)
 class Iteration:
     """One pass of the loop: a MILP solved and its schedule simulated (s, J)."""
@@ -145,6 +194,9 @@ class Result:
         The simulation of the final schedule (loop results).
     graph
         The graph optimised (of the cell completed by the initial simulations).
+    search
+        The anytime solve's search: rounds, improvements, time to the first schedule,
+        history of incumbent and bound (``None`` for the loop and single solves).
     """
 
     objective: Objective
@@ -165,6 +217,7 @@ class Result:
     iterations: tuple[Iteration, ...] = ()
     simulation: SimulationResult | None = None
     graph: CellGraph | None = None
+    search: SearchRecord | None = None
 
     @property
     def status(self) -> SolveStatus:
