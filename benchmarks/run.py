@@ -46,7 +46,7 @@ from tables import write_tables  # noqa: E402
 from robocell_cli.cell.graph import build_graph  # noqa: E402
 from robocell_cli.cell.load import load_cell  # noqa: E402
 from robocell_cli.cell.model import Cell  # noqa: E402
-from robocell_cli.energy.sources import measured_energy, waiting_powers  # noqa: E402
+from robocell_cli.energy.sources import EnergyModel, measured_energy  # noqa: E402
 from robocell_cli.milp.backends import DEFAULT_BACKEND, SolveOptions, get_backend  # noqa: E402
 from robocell_cli.milp.build import build_energy_milp, build_time_milp  # noqa: E402
 from robocell_cli.milp.extract import cycle_time_of  # noqa: E402
@@ -288,10 +288,8 @@ def bench_milp(
     if not omegas:
         return rows
     omega = RELAX * (omegas.get("scip") or min(omegas.values()))
-    energy = measured_energy(graph)
-    cuts = {i: ve.cuts for i, ve in energy.items()}
-    powers = waiting_powers(graph, energy)
-    t_build, built = measure(lambda: build_energy_milp(graph, omega, cuts, powers, zones), 3)
+    energy = EnergyModel.measured(graph)
+    t_build, built = measure(lambda: build_energy_milp(graph, omega, energy, zones), 3)
     for backend in backends:
         row = {**spec.keys(), "milp": "energy", "build_s": t_build.median, "cycle_s": omega}
         if backend in skip:
@@ -401,9 +399,7 @@ def target_small(cfg: Config) -> list[dict[str, Any]]:
                 if backend == "scip":
                     omega = cycle_time_of(built, result)
             assert omega is not None
-            energy = measured_energy(graph)
-            cuts = {i: ve.cuts for i, ve in energy.items()}
-            ebuilt = build_energy_milp(graph, omega, cuts, waiting_powers(graph, energy))
+            ebuilt = build_energy_milp(graph, omega, EnergyModel.measured(graph))
             for backend in BACKENDS:
                 rec, _ = solve(cfg, ebuilt, backend, 5)
                 rows.append({**spec.keys(), "reading": reading, "milp": "energy", **rec})

@@ -11,6 +11,12 @@ from dataclasses import dataclass
 from typing import Literal
 
 from robocell_cli.cell.graph import CellGraph, Resolution
+from robocell_cli.energy.sources import (
+    EnergyModel,
+    idle_options,
+    position_idle_options,
+    waiting_powers,
+)
 from robocell_cli.milp import alternatives as alt
 from robocell_cli.milp import constraints as c
 from robocell_cli.milp.model import LinearModel
@@ -115,21 +121,40 @@ def build_time_milp(graph: CellGraph, resolutions: Iterable[Resolution] = ()) ->
 def build_energy_milp(
     graph: CellGraph,
     omega: float,
-    cuts: Mapping[int, Sequence[c.TangentCut]],
-    powers: Mapping[int, tuple[float, float]],
+    energy: EnergyModel,
     resolutions: Iterable[Resolution] = (),
-    idle: Mapping[int, Sequence[c.IdleOptionLike]] | None = None,
-    path_cuts: Mapping[tuple[int, int], Sequence[c.TangentCut]] | None = None,
-    position_idle: Mapping[tuple[int, int], Sequence[c.IdleOptionLike]] | None = None,
 ) -> BuiltModel:
     """The energy MILP (3.27)-(3.49) at a fixed cycle time ``omega`` (s).
 
-    ``cuts`` maps each real vertex to the tangents of its energy profile, ``powers`` each
-    vertex (dummies included) to its waiting powers (P_N, P_W) in W, ``idle`` the vertices
-    with power-saving modes to their options.  For robots with alternatives ``path_cuts``
-    maps (vertex, path) to that path's tangents and ``position_idle`` (vertex, position)
-    to its idle modes.
+    Everything it needs of the energy is read here from ``energy`` (one object, whoever
+    builds the model): each real vertex's tangents of its energy profile (3.37), each
+    vertex's waiting powers (P_N, P_W) in W (dummies included), the power-saving modes'
+    options; for robots with alternatives each (vertex, path)'s tangents and each
+    (vertex, position)'s idle modes.
     """
+    vertices = energy.vertices
+    return _energy_milp(
+        graph,
+        omega,
+        {i: ve.cuts for i, ve in vertices.items()},
+        waiting_powers(graph, vertices),
+        resolutions,
+        idle_options(graph, vertices),
+        {(i, pe.index): pe.cuts for i, ve in vertices.items() for pe in ve.paths},
+        position_idle_options(graph),
+    )
+
+
+def _energy_milp(
+    graph: CellGraph,
+    omega: float,
+    cuts: Mapping[int, Sequence[c.TangentCut]],
+    powers: Mapping[int, tuple[float, float]],
+    resolutions: Iterable[Resolution],
+    idle: Mapping[int, Sequence[c.IdleOptionLike]],
+    path_cuts: Mapping[tuple[int, int], Sequence[c.TangentCut]],
+    position_idle: Mapping[tuple[int, int], Sequence[c.IdleOptionLike]],
+) -> BuiltModel:
     if omega <= 0:
         raise ValueError(f"cycle time must be positive, got {omega} s")
     model = LinearModel(f"energy[{graph.cell.name}@{omega:g}s]")
@@ -139,10 +164,10 @@ def build_energy_milp(
     big_m = _collision_big_m(omega, graph.safety_gap)
     _common_constraints(model, graph, xs, frame, resolutions, big_m)
     c.energy_tangents(model, graph, xs, cuts)
-    idle_energy = c.idle_mode_choice(model, graph, xs, frame, idle or {})
+    idle_energy = c.idle_mode_choice(model, graph, xs, frame, idle)
     wait_energy = {}
     if xs.choices is not None:
-        alt.energy_paths(model, graph, xs, xs.choices, path_cuts or {})
-        wait_energy = alt.waiting_energy(model, graph, xs, xs.choices, frame, position_idle or {})
+        alt.energy_paths(model, graph, xs, xs.choices, path_cuts)
+        wait_energy = alt.waiting_energy(model, graph, xs, xs.choices, frame, position_idle)
     energy_objective(model, graph, xs, powers, idle_energy, wait_energy)
     return BuiltModel("energy", model, xs, frame, resolutions)

@@ -14,9 +14,6 @@ from dataclasses import replace
 from robocell_cli.cell.graph import CellGraph, Resolution
 from robocell_cli.energy.sources import (
     EnergyModel,
-    idle_options,
-    position_idle_options,
-    waiting_powers,
 )
 from robocell_cli.milp.backends import (
     DEFAULT_BACKEND,
@@ -274,19 +271,7 @@ def optimise_energy(
     resolutions = tuple(resolutions)
     if energy is None:
         energy = EnergyModel.measured(graph)
-    vertices = energy.vertices
-    cuts = {i: ve.cuts for i, ve in vertices.items()}
-    path_cuts = {(i, pe.index): pe.cuts for i, ve in vertices.items() for pe in ve.paths}
-    built = build_energy_milp(
-        graph,
-        cycle_time,
-        cuts,
-        waiting_powers(graph, vertices),
-        resolutions,
-        idle_options(graph, vertices),
-        path_cuts,
-        position_idle_options(graph),
-    )
+    built = build_energy_milp(graph, cycle_time, energy, resolutions)
     options = options or SolveOptions()
 
     def finish(result: SolveResult) -> Result:

@@ -10,10 +10,8 @@ from dataclasses import dataclass
 from robocell_cli.cell.graph import CellGraph, Resolution
 from robocell_cli.energy.sources import (
     MOTORS_ON,
+    EnergyModel,
     VertexEnergy,
-    idle_options,
-    position_idle_options,
-    waiting_powers,
 )
 from robocell_cli.milp.build import (
     BuiltModel,
@@ -60,16 +58,7 @@ def _energy_milp(
     zones: Iterable[Resolution],
 ) -> BuiltModel:
     """The energy MILP at ``cycle_time`` s with the collision zones ``zones``."""
-    return build_energy_milp(
-        graph,
-        cycle_time,
-        {i: ve.cuts for i, ve in energy.items()},
-        waiting_powers(graph, energy),
-        zones,
-        idle_options(graph, energy),
-        {(i, pe.index): pe.cuts for i, ve in energy.items() for pe in ve.paths},
-        position_idle_options(graph),
-    )
+    return build_energy_milp(graph, cycle_time, EnergyModel("measured", energy), zones)
 
 
 def _master(
