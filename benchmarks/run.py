@@ -52,7 +52,8 @@ from robocell_cli.milp.build import build_energy_milp, build_time_milp  # noqa: 
 from robocell_cli.milp.extract import cycle_time_of  # noqa: E402
 from robocell_cli.simulators.replay import ReplaySimulator  # noqa: E402
 from robocell_cli.solve.checker import check_schedule  # noqa: E402
-from robocell_cli.solve.loop import LoopOutcome, run_loop  # noqa: E402
+from robocell_cli.solve.loop import run_loop  # noqa: E402
+from robocell_cli.solve.result import Result  # noqa: E402
 
 BACKENDS = ("scip", "highs")
 RELAX = 1.05
@@ -313,7 +314,7 @@ class BudgetExceeded(Exception):
     pass
 
 
-def loop_once(cfg: Config, cell: Cell, cuts: str, solver: str) -> LoopOutcome:
+def loop_once(cfg: Config, cell: Cell, cuts: str, solver: str) -> Result:
     started = time.perf_counter()
 
     def progress(_message: str) -> None:
@@ -333,7 +334,7 @@ def loop_once(cfg: Config, cell: Cell, cuts: str, solver: str) -> LoopOutcome:
 
 def bench_loop(
     cfg: Config, spec: Spec, cuts: str, solver: str = "scip", repeats: int = 3
-) -> tuple[dict[str, Any], LoopOutcome | None]:
+) -> tuple[dict[str, Any], Result | None]:
     """The whole simulate-optimise-resolve loop with the replay simulator."""
     cell = cell_of(spec)
     row: dict[str, Any] = {**spec.keys(), "cuts": cuts, "backend": solver}
@@ -343,30 +344,33 @@ def bench_loop(
         say(f"loop {spec.label} {cuts} {solver}: over the {cfg.loop_budget:g} s budget")
         return {**row, "stopped": f"budget {cfg.loop_budget:g} s"}, None
     its = out.iterations
-    schedule = out.outcome.schedule
+    schedule = out.schedule
     checked = None
-    if schedule is not None and out.stopped == "collision-free":
+    if schedule is not None and out.stop_reason == "collision-free":
         checked = check_schedule(cell, schedule, build_graph(cell).collision_zones).ok
     row.update(
-        stopped=out.stopped,
+        stopped=None if out.stop_reason is None else out.stop_reason.value,
         iterations=len(its),
         cuts_in_milp=len(out.resolutions),
         total_s=t.median,
         cpu_s=t.cpu,
         solver_s=sum(i.solve_seconds for i in its),
         all_optimal=all(i.status == "optimal" for i in its),
-        cycle_s=out.outcome.cycle_time,
-        energy_j=out.outcome.energy_milp,
+        cycle_s=out.cycle_time,
+        energy_j=out.energy.milp,
         checker_all_zones=checked,
         runs=t.runs,
     )
-    say(f"loop {spec.label} {cuts} {solver}: {out.stopped}, {len(its)} rounds, {t.median:.2f} s")
+    say(
+        f"loop {spec.label} {cuts} {solver}: {out.stop_reason}, {len(its)} rounds, "
+        f"{t.median:.2f} s"
+    )
     return row, out
 
 
-def bench_replay(spec: Spec, out: LoopOutcome) -> dict[str, Any]:
+def bench_replay(spec: Spec, out: Result) -> dict[str, Any]:
     """ReplaySimulator.run on a loop's final schedule, repeated for at least 1 s."""
-    cell, schedule = cell_of(spec), out.outcome.schedule
+    cell, schedule = cell_of(spec), out.schedule
     assert schedule is not None
     simulator = ReplaySimulator()
     times: list[float] = []
@@ -509,7 +513,7 @@ def run(cfg: Config) -> dict[str, Any]:
                 continue
             row, out = bench_loop(cfg, spec, cuts, repeats=1 if spec.total >= 300 else 3)
             results["loop"].append(row)
-            if cuts == "lazy" and out is not None and out.outcome.schedule is not None:
+            if cuts == "lazy" and out is not None and out.schedule is not None:
                 results["replay"].append(bench_replay(spec, out))
     results["density_milp"], skip = [], {}
     for spec in cfg.density:

@@ -253,12 +253,7 @@ def write_plots(path: Path, result: Result) -> None:
     curve (plots import lazily)."""
     from robocell_cli.output import plots
 
-    graph, schedule = result.graph, result.schedule
-    assert graph is not None and schedule is not None
-    energies = result.energy_model.vertices if result.energy_model is not None else None
-    for written in plots.write_schedule_plots(
-        path, graph, schedule, energies, result.collisions, list(result.resolutions)
-    ):
+    for written in plots.write_result_plots(path, result):
         stderr.print(f"wrote {written}", markup=False)
 
 
@@ -343,7 +338,7 @@ def run_anytime_command(
             simulator=sim,
             progress=say,
         )
-    result, simulation, outcome, graph = run.anytime, run.simulation, run.result, run.anytime.graph
+    result, simulation, outcome = run.anytime, run.simulation, run.result
     _show_warnings(caught)
     interrupted = result.stopped == "interrupted"
     if interrupted and (not keep_interrupted or outcome.schedule is None):
@@ -355,14 +350,7 @@ def run_anytime_command(
         exit_anytime_interrupted(result.stop_signal)
     doc = with_extra(outcome.to_dict(), anytime_document(result, simulation))
     if plot is not None and outcome.schedule is not None:
-        from robocell_cli.output import plots
-
-        energies = outcome.energy_model.vertices if outcome.energy_model is not None else None
-        collisions = simulation.collisions if simulation is not None else ()
-        for written in plots.write_schedule_plots(
-            plot, graph, outcome.schedule, energies, collisions, outcome.resolutions
-        ):
-            stderr.print(f"wrote {written}", markup=False)
+        write_plots(plot, outcome)
     text = to_json(doc)
     if out is not None:
         write_atomic(out, text + "\n")

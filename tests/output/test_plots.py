@@ -723,3 +723,24 @@ def test_a_legend_of_many_collisions_fits_the_figure() -> None:
     assert box.x0 >= 0.0 and box.x1 <= fig.get_figwidth() * fig.dpi
     texts = [t.get_text() for t in legend.get_texts()]
     assert sum(t.startswith("C") and ": " in t for t in texts) == 12 and "and 1 more" in texts
+
+
+def test_a_result_is_drawn_from_what_it_carries(tmp_path: Path) -> None:
+    """Issue 23, item 3: ``write_result_plots(path, result)`` draws the loop's and the
+    anytime solve's results alike (Gantt, the profiles it optimised with, power), and
+    refuses a result without a schedule."""
+    import robocell_cli as rc
+
+    cell = rc.load_cell(example("figure-2-1"))
+    for method in ("loop", "anytime"):
+        result = rc.optimise(cell, rc.OptimiseOptions(method=method, relax=10.0))
+        written = plots.write_result_plots(tmp_path / f"{method}.png", result)
+        assert [p.name for p in written] == [
+            f"{method}.png",
+            f"{method}.profiles.png",
+            f"{method}.power.png",
+        ]
+        assert all(p.read_bytes().startswith(b"\x89PNG") for p in written)
+    empty = rc.Result("energy", result.solve, None, None)
+    with pytest.raises(ValueError, match="no schedule to draw"):
+        plots.write_result_plots(tmp_path / "none.png", empty)

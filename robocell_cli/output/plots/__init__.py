@@ -23,7 +23,12 @@ their label is ``_robocell|KIND|...`` (hidden from legends by the leading unders
 :func:`artist_tag`.
 """
 
-from robocell_cli.output.plots.files import save, schedule_plot_paths, write_schedule_plots
+from robocell_cli.output.plots.files import (
+    save,
+    schedule_plot_paths,
+    write_result_plots,
+    write_schedule_plots,
+)
 from robocell_cli.output.plots.gantt import PHASE_COLOURS, PHASE_HATCHES, gantt
 from robocell_cli.output.plots.pareto import pareto, runs
 from robocell_cli.output.plots.power import power
@@ -49,5 +54,6 @@ __all__ = [
     "runs",
     "save",
     "schedule_plot_paths",
+    "write_result_plots",
     "write_schedule_plots",
 ]

@@ -18,6 +18,7 @@ from robocell_cli.output.plots.profiles import profile_pages
 from robocell_cli.output.plots.style import style
 from robocell_cli.schedule import Schedule
 from robocell_cli.simulators.base import Collision
+from robocell_cli.solve.result import Result
 
 _SUFFIXES = (".png", ".svg")
 
@@ -99,3 +100,27 @@ def write_schedule_plots(
         save(power(graph, schedule, energies), paths["power"])
         written.append(paths["power"])
     return written
+
+
+def write_result_plots(path: str | Path, result: Result) -> list[Path]:
+    """:func:`write_schedule_plots` of a result, drawn from what it carries: its graph,
+    schedule, energy model (profiles and power), the collisions of its simulation and its
+    collision resolutions; the paths written.  The same for a loop's and an anytime
+    solve's result.
+
+    Raises
+    ------
+    ValueError
+        If the result has no schedule (or no graph) to draw, or ``path`` is not .png/.svg.
+    """
+    if result.schedule is None or result.graph is None:
+        raise ValueError("the result has no schedule to draw")
+    energies = result.energy_model.vertices if result.energy_model is not None else None
+    return write_schedule_plots(
+        path,
+        result.graph,
+        result.schedule,
+        energies,
+        result.collisions,
+        list(result.resolutions),
+    )
