@@ -362,8 +362,7 @@ def bench_loop(
         runs=t.runs,
     )
     say(
-        f"loop {spec.label} {cuts} {solver}: {out.stop_reason}, {len(its)} rounds, "
-        f"{t.median:.2f} s"
+        f"loop {spec.label} {cuts} {solver}: {out.stop_reason}, {len(its)} rounds, {t.median:.2f} s"
     )
     return row, out
 
