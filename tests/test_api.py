@@ -271,17 +271,18 @@ def test_profile_plot_draws_the_profiles_optimised_with(
     estimated: Any, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     from robocell_cli.cli import optimise as optimise_cmd
-    from robocell_cli.output import plots
+    from robocell_cli.output.plots import files
 
     _, result = estimated
     drawn: dict[str, Any] = {}
-    real = plots.write_schedule_plots
+    real = files.write_schedule_plots
 
     def spy(path: Any, graph: Any, schedule: Any, energies: Any, *args: Any) -> Any:
         drawn["energies"] = energies
         return real(path, graph, schedule, energies, *args)
 
-    monkeypatch.setattr(plots, "write_schedule_plots", spy)
+    # the CLI draws a result with write_result_plots, which calls write_schedule_plots
+    monkeypatch.setattr(files, "write_schedule_plots", spy)
     optimise_cmd.write_plots(tmp_path / "x.png", result)
     assert drawn["energies"] is result.energy_model.vertices
     assert (tmp_path / "x.profiles.png").exists()
