@@ -167,27 +167,30 @@ def test_check_is_independent_of_how_the_schedule_was_found() -> None:
     assert rc.check(cell, again, all_zones=True).ok
 
 
-def test_a_cell_built_in_code() -> None:
-    """One robot, one movement in [2, 4] s of E(d) = 100 + 400/d J, waits 50 W: at a 6 s cycle
-    the energy optimum is the slowest movement, 100 + 400/4 + 50 * 2 = 300 J (by hand)."""
-    cell = rc.cell_from_dict(
+IN_CODE = {
+    "name": "in-code",
+    "robots": [
         {
-            "name": "in-code",
-            "robots": [
+            "name": "R",
+            "vertices": [
                 {
-                    "name": "R",
-                    "vertices": [
-                        {
-                            "name": "move",
-                            "movement": {"min": 2.0, "max": 4.0},
-                            "energy_profile": {"0": 100.0, "-1": 400.0},
-                            "wait_power": {"before": 50.0, "after": 50.0},
-                        }
-                    ],
+                    "name": "move",
+                    "movement": {"min": 2.0, "max": 4.0},
+                    "energy_profile": {"0": 100.0, "-1": 400.0},
+                    "wait_power": {"before": 50.0, "after": 50.0},
                 }
             ],
         }
-    )
+    ],
+}
+"""docs/api.md's cell built in code: one robot, one movement in [2, 4] s of
+E(d) = 100 + 400/d J, waits at 50 W."""
+
+
+def test_a_cell_built_in_code() -> None:
+    """One robot, one movement in [2, 4] s of E(d) = 100 + 400/d J, waits 50 W: at a 6 s cycle
+    the energy optimum is the slowest movement, 100 + 400/4 + 50 * 2 = 300 J (by hand)."""
+    cell = rc.cell_from_dict(IN_CODE)
     result = rc.optimise(cell, rc.OptimiseOptions(cycle=6.0))
     assert result.ok and result.energy.evaluated == pytest.approx(300.0, abs=1e-3)
     with pytest.raises(rc.InputError, match=r"<cell>: robots\[0\]\.vertices\[0\]\.movement"):
@@ -353,24 +356,7 @@ def test_a_cell_built_from_the_exported_types() -> None:
             )
         ],
     )
-    from_dict = rc.cell_from_dict(
-        {
-            "name": "in-code",
-            "robots": [
-                {
-                    "name": "R",
-                    "vertices": [
-                        {
-                            "name": "move",
-                            "movement": {"min": 2.0, "max": 4.0},
-                            "energy_profile": {"0": 100.0, "-1": 400.0},
-                            "wait_power": {"before": 50.0, "after": 50.0},
-                        }
-                    ],
-                }
-            ],
-        }
-    )
+    from_dict = rc.cell_from_dict(IN_CODE)
     assert built == from_dict
     result = rc.optimise(built, rc.OptimiseOptions(cycle=6.0))
     assert result.energy.evaluated == pytest.approx(300.0, rel=1e-6)
