@@ -164,6 +164,14 @@ def batch(
         float | None,
         typer.Option("--time-limit", help="Time limit of each job (its whole run), s."),
     ] = DEFAULTS.time_limit,
+    anytime: Annotated[
+        bool,
+        typer.Option(
+            "--anytime",
+            help="Each energy job by the anytime solve (as optimise --anytime, one thread), "
+            "for large cells; rows labelled '(anytime)'.",
+        ),
+    ] = False,
     quiet: Annotated[
         bool,
         typer.Option(
@@ -178,10 +186,11 @@ def batch(
 
     Every job runs the simulate-optimise-resolve loop as optimise does (the cell's default
     simulator, --energy auto) with one solver thread, so the results do not depend on
-    --jobs.  A failed job (bad file, no schedule, collisions left) is reported and the
-    others go on.  Exit 0 when every job
-    found a collision-free schedule and (with --expect) nothing differs from the baseline,
-    1 when a job failed or something differs, 2 on bad options.
+    --jobs (with --anytime, the anytime solve instead: its best schedule within
+    --time-limit, which depends on the machine's speed where the limit binds).  A failed
+    job (bad file, no schedule, collisions left) is reported and the others go on.  Exit 0
+    when every job found a collision-free schedule and (with --expect) nothing differs
+    from the baseline, 1 when a job failed or something differs, 2 on bad options.
     """
     if jobs_n is not None and jobs_n < 1:
         raise UsageError(f"--jobs must be at least 1, got {jobs_n}")
@@ -202,6 +211,7 @@ def batch(
         objective,
         solver,
         time_limit,
+        "anytime" if anytime else "loop",
     )
     baseline = read_rows(expect) if expect is not None else None
     check_outputs(("--csv", csv_out), ("--jsonl", jsonl_out), inputs=[*cells, expect])

@@ -51,7 +51,7 @@ from robocell_cli.errors import OptionsError, RobocellError
 from robocell_cli.io import DEFAULT_MAX_BYTES, current_input_limit, set_input_limit
 from robocell_cli.milp.backends import DEFAULT_BACKEND, request_stop, stop_deferred
 from robocell_cli.milp.result import SolveStatus
-from robocell_cli.solve.options import OptimiseOptions
+from robocell_cli.solve.options import Method, OptimiseOptions
 from robocell_cli.solve.result import Result
 
 Row = dict[str, Any]
@@ -155,6 +155,9 @@ class Job:
         the file system); ``None`` reads ``cell``.
     simulator_options
         KEY, VALUE options of the cell's default simulator.
+    method
+        ``loop`` (default) or ``anytime`` (:class:`OptimiseOptions`; the anytime solve for
+        large cells, within ``time_limit``; its rows are labelled ``... (anytime)``).
     """
 
     cell: str
@@ -165,6 +168,7 @@ class Job:
     time_limit: float | None = 60.0
     source: str | None = field(default=None, repr=False, compare=False)
     simulator_options: tuple[tuple[str, str], ...] = ()
+    method: Method = "loop"
 
     def __post_init__(self) -> None:
         self.options  # noqa: B018  # validates the values (OptionsError)
@@ -180,6 +184,7 @@ class Job:
             time_limit=self.time_limit,
             threads=1,
             simulator_options=dict(self.simulator_options),
+            method=self.method,
         )
 
     @property
@@ -188,11 +193,12 @@ class Job:
         or ``time``."""
         if self.objective == "time":
             return "time"
+        how = " (anytime)" if self.method == "anytime" else ""
         if self.cycle is not None:
-            return f"energy cycle={_number(self.cycle)}s"
+            return f"energy cycle={_number(self.cycle)}s{how}"
         if self.relax is not None:
-            return f"energy relax={_number(self.relax)}%"
-        return "energy"
+            return f"energy relax={_number(self.relax)}%{how}"
+        return f"energy{how}"
 
     @property
     def key(self) -> tuple[str, str]:
@@ -207,6 +213,7 @@ def make_jobs(
     objective: Objective = "energy",
     solver: str = DEFAULT_BACKEND,
     time_limit: float | None = 60.0,
+    method: Method = "loop",
 ) -> list[Job]:
     """The jobs of a batch: every cell with every cycle time and every relaxation.
 
@@ -221,7 +228,7 @@ def make_jobs(
         and relaxations a cell has one job: the energy (or time) optimum at the time optimum.
     objective
         ``energy`` or ``time`` (which takes no cycles or relaxations).
-    solver, time_limit
+    solver, time_limit, method
         As in :class:`Job`.
 
     Returns
@@ -243,13 +250,14 @@ def make_jobs(
         Job("", cycle=c)
     for r in relaxes:
         Job("", relax=r)
+    Job("", objective, solver=solver, time_limit=time_limit, method=method)
     variants: list[tuple[float | None, float | None]] = [(c, None) for c in cycles]
     variants += [(None, r) for r in relaxes]
     jobs: list[Job] = []
     seen: set[tuple[str, str]] = set()
     for cell in cells:
         for cycle, relax in variants or [(None, None)]:
-            job = Job(str(cell), objective, cycle, relax, solver, time_limit)
+            job = Job(str(cell), objective, cycle, relax, solver, time_limit, method=method)
             if job.key in seen:
                 raise OptionsError(
                     OptionsError.literal(f"job given twice: {job.cell} [{job.label}]")

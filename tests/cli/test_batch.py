@@ -215,3 +215,31 @@ def test_two_outputs_naming_one_file_are_refused(tmp_path: Path) -> None:
     result = runner.invoke(app, ["batch", FIG, "--csv", str(out), "--jsonl", str(out)])
     assert result.exit_code == 2
     assert result.stderr.strip() == f"error: --csv and --jsonl name the same file {str(out)!r}"
+
+
+def test_anytime_jobs_match_the_loop_s_and_are_labelled(tmp_path: Path) -> None:
+    """``batch --anytime``: each energy job by the anytime solve, its row labelled
+    ``(anytime)``; on figure-2-1 and body-welding at 10 % over the time optimum both are
+    proven optimal at the loop's energies (relative 1e-6, the solvers' gap)."""
+    cells = [str(example("figure-2-1")), str(example("body-welding"))]
+    rows = {}
+    for extra in ([], ["--anytime", "--time-limit", "30"]):
+        out = tmp_path / f"rows{len(extra)}.jsonl"
+        result = CliRunner().invoke(
+            app, ["batch", *cells, "--relax", "10", "--jsonl", str(out), "-q", *extra]
+        )
+        assert result.exit_code == 0, result.output
+        rows[bool(extra)] = [json.loads(line) for line in out.read_text().splitlines()]
+    for loop, anytime in zip(rows[False], rows[True], strict=True):
+        assert anytime["job"] == loop["job"] + " (anytime)" == "energy relax=10% (anytime)"
+        assert anytime["stopped"] == "proven optimal" and loop["stopped"] == "collision-free"
+        assert anytime["energy_milp"] == pytest.approx(loop["energy_milp"], rel=1e-6)
+        assert anytime["error"] is None
+
+
+def test_anytime_time_jobs_are_refused() -> None:
+    result = CliRunner().invoke(
+        app, ["batch", str(example("figure-2-1")), "--anytime", "--objective", "time"]
+    )
+    assert result.exit_code == 2
+    assert "--objective time does not apply to it" in result.stderr
