@@ -16,7 +16,8 @@ def test_api_anytime_matches_the_exact_optimise() -> None:
     run = rc.optimise_anytime(cell, rc.AnytimeOptions(time_limit=30.0), relax=10.0)
     assert run.anytime.stopped == "proven optimal"
     assert run.result.status == rc.SolveStatus.OPTIMAL
-    assert run.result.cycle_time == pytest.approx(exact.cycle_time, rel=1e-9)
+    # two solves' time optima (lengthened alike): equal within the solvers' tolerance
+    assert run.result.cycle_time == pytest.approx(exact.cycle_time, rel=1e-6)
     assert exact.energy.milp is not None
     assert run.result.energy.milp == pytest.approx(exact.energy.milp, rel=1e-6)
     assert run.result.schedule is not None
@@ -34,7 +35,7 @@ def test_optimise_with_the_anytime_method_is_the_anytime_run() -> None:
     result = rc.optimise(cell, rc.OptimiseOptions(method="anytime", relax=10.0, time_limit=30.0))
     assert result.stop_reason == rc.StopReason.PROVEN_OPTIMAL == "proven optimal"
     assert result.status == rc.SolveStatus.OPTIMAL
-    assert result.cycle_time == pytest.approx(exact.cycle_time, rel=1e-9)
+    assert result.cycle_time == pytest.approx(exact.cycle_time, rel=1e-6)
     assert exact.energy.milp is not None
     assert result.energy.milp == pytest.approx(exact.energy.milp, rel=1e-6)
     assert result.graph is not None and result.graph.cell.name == "figure-2-1"

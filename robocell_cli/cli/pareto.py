@@ -17,7 +17,6 @@ from robocell_cli.cli.common import (
     ProgressLines,
     SimulatorOptions,
     StudyQuiet,
-    UsageError,
     check_outputs,
     echo_json,
     fail,
@@ -31,6 +30,7 @@ from robocell_cli.cli.experiment import DEFAULTS, print_rows
 
 if TYPE_CHECKING:
     from robocell_cli.cell.model import Cell
+    from robocell_cli.solve.options import OptimiseOptions
     from robocell_cli.solve.simulator import Simulator
 
 
@@ -89,10 +89,15 @@ def pareto(
     from robocell_cli.solve.options import OptimiseOptions
     from robocell_cli.studies.experiment import pareto as sweep
 
-    if anytime and time_limit is None:
-        raise UsageError("--anytime needs a --time-limit")
-    # the values are checked as every optimisation's are
-    options = OptimiseOptions(solver=solver, time_limit=time_limit, cycle=cycle)
+    # the values, and what the anytime method takes, are checked as every optimisation's
+    # are (with --anytime the bound runs beside the search, as optimise --anytime does)
+    options = OptimiseOptions(
+        method="anytime" if anytime else "loop",
+        solver=solver,
+        time_limit=time_limit,
+        cycle=cycle,
+        threads=2 if anytime else DEFAULTS.threads,
+    )
 
     plot_option_check(plot)
     check_outputs(("--out", out), ("--plot", plot), inputs=[cell])
@@ -107,8 +112,7 @@ def pareto(
 
     shown = say if lines.shown else None
     if anytime:
-        assert time_limit is not None
-        rows = _anytime_rows(model, cell, sim, steps, relax, solver, time_limit, cycle, shown)
+        rows = _anytime_rows(model, cell, sim, steps, relax, options, shown)
     else:
         with reported_errors(file=cell):
             points = sweep(
@@ -172,9 +176,7 @@ def _anytime_rows(
     sim: Simulator,
     steps: int,
     relax: float,
-    solver: str,
-    time_limit: float,
-    cycle: float | None,
+    options: OptimiseOptions,
     progress: Callable[[str], None] | None,
 ) -> list[dict[str, Any]]:
     """``pareto --anytime``: one anytime solve per step; exit 1 without a start, 130 or
@@ -191,9 +193,9 @@ def _anytime_rows(
                 sim,
                 steps,
                 relax,
-                AnytimeOptions(time_limit=time_limit, solver=solver),
+                AnytimeOptions.of(options),
                 progress,
-                cycle=cycle,
+                cycle=options.cycle,
             )
         except SweepInterrupted as stopped:  # before reported_errors: it knows the signal
             exit_anytime_interrupted(stopped.stop_signal)

@@ -377,8 +377,7 @@ def pareto(
     then not computed).
     """
     say = progress or (lambda _line: None)
-    if steps < 2:
-        raise ValueError(f"steps must be at least 2, got {steps}")
+    check_sweep(steps, relax)  # an OptionsError, a ValueError
     if cycle is not None:
         check_cycle(cycle)
     options = options or OptimiseOptions()
@@ -473,8 +472,7 @@ def _anytime_point(cycle: float, run: api.AnytimeRun) -> AnytimeParetoPoint:
         return AnytimeParetoPoint(
             cycle, status, None, None, failure=outcome.failure or f"stopped: {outcome.stopped}"
         )
-    solved = result.solve.bound if result.solve is not None else math.nan
-    bound = solved if math.isfinite(solved) else None
+    bound = result.solve.bound if math.isfinite(result.solve.bound) else None
     milp = result.energy.milp
     gap = None if bound is None or not milp else 100.0 * (milp - bound) / milp
     simulation = run.simulation

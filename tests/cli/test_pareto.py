@@ -76,8 +76,8 @@ def test_anytime_sweep_matches_the_exact_one(tmp_path: Path) -> None:
     reference = json.loads(exact_out.read_text())["points"]
     points = json.loads(anytime_out.read_text())["points"]
     assert [p["cycle_time"] for p in points] == pytest.approx(
-        [p["cycle_time"] for p in reference], rel=1e-9
-    )
+        [p["cycle_time"] for p in reference], rel=1e-6
+    )  # two solves' time optima: equal within the solvers' tolerance
     for point, ref in zip(points, reference, strict=True):
         assert point["status"] == "proven optimal" and point["gap_pct"] < 1e-4
         assert point["milp_energy"] == pytest.approx(ref["milp_energy"], rel=1e-6)

@@ -155,9 +155,10 @@ def test_pareto_anytime_proves_the_exact_sweep() -> None:
     sweep = pareto_anytime(
         cell, ReplaySimulator(), steps=3, relax=20.0, options=rc.AnytimeOptions(time_limit=30)
     )
-    assert sweep.start == pytest.approx(12.0, rel=1e-9)
+    # time optima of two solves: within the solvers' feasibility tolerance (1e-6)
+    assert sweep.start == pytest.approx(12.0, rel=1e-6)
     assert [p.cycle_time for p in sweep.points] == pytest.approx(
-        [p.cycle_time for p in exact], rel=1e-9
+        [p.cycle_time for p in exact], rel=1e-6
     )
     for point, reference, run in zip(sweep.points, exact, sweep.runs, strict=True):
         assert point.status == "proven optimal"

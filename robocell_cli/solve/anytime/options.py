@@ -10,7 +10,6 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from robocell_cli.cell.graph import CellGraph
-from robocell_cli.errors import OptionsError
 from robocell_cli.milp.backends import (
     DEFAULT_BACKEND,
 )
@@ -101,12 +100,18 @@ class AnytimeOptions:
 
     @classmethod
     def of(cls, options: OptimiseOptions) -> AnytimeOptions:
-        """The anytime options of ``options`` (``method="anytime"``, so validated): its
-        time limit (the whole run's), threads, seed, solver and gap."""
-        if options.time_limit is None:
-            raise OptionsError(
-                "the anytime method needs a {time_limit} (the whole run's)", "time_limit"
-            )
+        """The anytime options of ``options``: its time limit (the whole run's), threads,
+        seed, solver and gap.
+
+        Raises
+        ------
+        ValueError
+            If ``options.method`` is not ``anytime`` (whose validation, in
+            :class:`OptimiseOptions`, guarantees a time limit).
+        """
+        if options.method != "anytime":
+            raise ValueError(f"options of the anytime method expected, got {options.method!r}")
+        assert options.time_limit is not None  # OptimiseOptions refuses anytime without one
         return cls(
             time_limit=options.time_limit,
             threads=options.threads,
