@@ -374,17 +374,10 @@ def run_anytime_command(
             # the time optimum over every alternative is what ran out of time: the cell's
             # own cycle time skips it (first schedule from the default choices)
             advice += f", or optimise at the cell's cycle time: --cycle {model.cycle_time:g}"
-        bound = ""
-        if result.cycle_lower_bound is not None:
-            robot, seconds = result.cycle_lower_bound
-            bound = (
-                f"; nothing is proven at this cycle time: every cycle is at least {seconds:.6g} s "
-                f"({robot!r}: its shortest movements and minimal waits alone)"
-            )
         problems.append(
             result.failure
             if outcome.status == SolveStatus.INFEASIBLE
-            else f"no schedule found within the time limit{bound}; {advice}"
+            else f"{outcome.failure_reasons()[0]}; {advice}"
         )
     elif outcome.check is not None and not outcome.check.ok:
         problems += [f"checker: {v}" for v in outcome.check.violations]

@@ -197,6 +197,11 @@ class Result:
     search
         The anytime solve's search: rounds, improvements, time to the first schedule,
         history of incumbent and bound (``None`` for the loop and single solves).
+    cycle_lower_bound
+        An anytime solve without a schedule: ``(robot, s)``, the robot whose shortest own
+        cycle (its shortest movements and minimal waits) is the longest, a proven lower
+        bound on every cycle time of the cell
+        (:func:`~robocell_cli.milp.build.robot_cycle_lower_bounds`).
     """
 
     objective: Objective
@@ -218,6 +223,7 @@ class Result:
     simulation: SimulationResult | None = None
     graph: CellGraph | None = None
     search: SearchRecord | None = None
+    cycle_lower_bound: tuple[str, float] | None = None
 
     @property
     def status(self) -> SolveStatus:
@@ -254,7 +260,14 @@ class Result:
                 msg += "; these constraints conflict: " + "; ".join(self.conflicts)
             return [msg]
         if status == SolveStatus.NO_SOLUTION:
-            return ["no schedule found within the limits (nothing proven)"]
+            msg = "no schedule found within the limits (nothing proven)"
+            if self.cycle_lower_bound is not None:
+                robot, seconds = self.cycle_lower_bound
+                msg += (
+                    f"; every cycle is at least {seconds:.6g} s ({robot!r}: its shortest "
+                    "movements and minimal waits alone)"
+                )
+            return [msg]
         if not status.has_solution:
             return [f"the solver failed: {self.solve.message}"]
         if self.collisions:
@@ -305,6 +318,9 @@ class Result:
             doc["notes"] = list(self.notes)
         if self.conflicts:
             doc["conflicting_constraints"] = list(self.conflicts)
+        if self.cycle_lower_bound is not None:
+            robot, seconds = self.cycle_lower_bound
+            doc["cycle_lower_bound"] = {"robot": robot, "cycle_time": seconds}
         if self.cycle_basis is not None:
             doc["cycle_time_basis"] = {
                 "basis": self.cycle_basis,

@@ -315,5 +315,27 @@ def test_without_a_schedule_the_run_states_the_proven_cycle_bound() -> None:
     )
     assert stopped.outcome.schedule is None
     assert stopped.cycle_lower_bound == ("C", pytest.approx(10.0))
+    # the result carries it, so every caller (the CLI, batch rows, the JSON) says it
+    assert stopped.outcome.cycle_lower_bound == stopped.cycle_lower_bound
+    assert stopped.outcome.to_dict()["cycle_lower_bound"] == {
+        "robot": "C",
+        "cycle_time": pytest.approx(10.0),
+    }
     done = optimise_anytime(graph, 13.0, None, AnytimeOptions(time_limit=10.0, threads=1))
     assert done.outcome.schedule is not None and done.cycle_lower_bound is None
+
+
+def test_a_result_without_schedule_says_the_cycle_bound() -> None:
+    """The failure reason of a no-schedule result names the proven cycle bound it carries
+    (what `robocell optimise --anytime` and a `batch --anytime` row print)."""
+    from robocell_cli.milp.result import SolveResult, SolveStatus
+    from robocell_cli.solve.result import Result
+
+    solve = SolveResult(SolveStatus.NO_SOLUTION, solver="scip")
+    plain = Result("energy", solve, None, 122.9)
+    assert plain.failure_reasons() == ["no schedule found within the limits (nothing proven)"]
+    bounded = Result("energy", solve, None, 122.9, cycle_lower_bound=("Robot 0", 103.512))
+    assert bounded.failure_reasons() == [
+        "no schedule found within the limits (nothing proven); every cycle is at least "
+        "103.512 s ('Robot 0': its shortest movements and minimal waits alone)"
+    ]

@@ -172,10 +172,6 @@ class AnytimeOutcome:
         The signal that stopped the run (``signal.SIGINT`` or ``signal.SIGTERM``, received
         in the main thread), else ``None`` (an :class:`Interrupt` set by the caller, or not
         interrupted).
-    cycle_lower_bound
-        Without a schedule: ``(robot, s)``, the robot whose shortest own cycle (its
-        shortest movements and minimal waits) is the longest, a proven lower bound on every
-        cycle time of the cell (:func:`~robocell_cli.milp.build.robot_cycle_lower_bounds`).
     """
 
     outcome: Result
@@ -189,7 +185,12 @@ class AnytimeOutcome:
     notes: list[str] = field(default_factory=list)
     failure: str = ""
     stop_signal: int | None = None
-    cycle_lower_bound: tuple[str, float] | None = None
+
+    @property
+    def cycle_lower_bound(self) -> tuple[str, float] | None:
+        """Without a schedule, ``(robot, s)``: the proven lower bound on the cycle time the
+        result carries (:attr:`Result.cycle_lower_bound`)."""
+        return self.outcome.cycle_lower_bound
 
     @property
     def energy(self) -> float | None:

@@ -305,6 +305,9 @@ def _finish(run: _Run, state: _State, started: float, interrupted: bool) -> Anyt
         notes=tuple(notes),
         stop_reason=stopped,
         graph=graph,
+        cycle_lower_bound=None
+        if state.schedule is not None
+        else max(robot_cycle_lower_bounds(graph).items(), key=lambda item: item[1]),
         search=SearchRecord(
             rounds=run.rounds,
             improvements=run.improvements,
@@ -323,7 +326,4 @@ def _finish(run: _Run, state: _State, started: float, interrupted: bool) -> Anyt
         graph=graph,
         notes=list(run.notes),
         failure=run.failure,
-        cycle_lower_bound=None
-        if state.schedule is not None
-        else max(robot_cycle_lower_bounds(graph).items(), key=lambda item: item[1]),
     )
