@@ -2,7 +2,8 @@
 
 Pure numpy; no solver and no pydantic. Units are SI: durations in s, energy in J, power in W.
 Modules: :mod:`~robocell_cli.energy.laurent` (Laurent polynomials and their fit),
-:mod:`~robocell_cli.energy.profiles` (convex profiles and tangent cuts),
+:mod:`~robocell_cli.energy.profiles` (convex profiles and choosing their tangent cuts),
+:mod:`~robocell_cli.energy.cuts` (the cut type, envelopes and hulls of lines),
 :mod:`~robocell_cli.energy.speed_map` (speed limit <-> duration, energy interpolation) and
 :mod:`~robocell_cli.energy.sources` (the energy data of a cell).
 """

@@ -8,23 +8,24 @@ chooses the tangent points so that the linearisation error stays below an absolu
 in J (:func:`default_tolerance`).  Profiles that are not convex are replaced by their lower
 convex envelope, a :class:`PiecewiseLinearProfile` (:func:`make_profile`).  The estimator of
 chapter 4 gives a piecewise-linear profile too, eq. (4.8) (:func:`estimator_profile`).
-The polynomials themselves and their fit are in :mod:`robocell_cli.energy.laurent`.
+The polynomials themselves and their fit are in :mod:`robocell_cli.energy.laurent`; the
+:class:`Cut` type and the geometry of lines and hulls in :mod:`robocell_cli.energy.cuts`
+(re-exported here, so ``from robocell_cli.energy.profiles import Cut`` still works).
 """
 
 from __future__ import annotations
 
 import heapq
-import itertools
 import math
 import warnings
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
 from functools import cached_property
 from typing import Protocol, overload, runtime_checkable
 
 import numpy as np
 import numpy.typing as npt
 
+from robocell_cli.energy.cuts import Cut, envelope_breaks, lower_hull, tangent_cut
 from robocell_cli.energy.laurent import FloatArray, LaurentPolynomial
 
 __all__ = [
@@ -74,116 +75,6 @@ def _check_tolerance(tolerance: float) -> float:
     if not (math.isfinite(tol) and tol > 0.0):
         raise ValueError(f"tolerance must be a positive finite energy (J), got {tolerance!r}")
     return tol
-
-
-def _lower_hull(t: FloatArray, e: FloatArray) -> list[int]:
-    """Indices of the lower convex hull of points sorted by strictly increasing ``t``.
-
-    Collinear interior points are dropped (Andrew's monotone chain, lower half).
-    """
-    hull: list[int] = []
-    for i in range(t.size):
-        while len(hull) >= 2:
-            j, k = hull[-2], hull[-1]
-            cross = (t[k] - t[j]) * (e[i] - e[j]) - (e[k] - e[j]) * (t[i] - t[j])
-            if cross <= 0.0:  # k lies on or above the segment j -> i
-                hull.pop()
-            else:
-                break
-        hull.append(i)
-    return hull
-
-
-@dataclass(frozen=True)
-class Cut:
-    """A linear lower bound ``E >= offset + slope * dm`` on the movement energy.
-
-    Attributes
-    ----------
-    slope : float
-        ``dE/dt`` of the line (W).
-    offset : float
-        Value of the line at ``t = 0`` (J).
-    at : float
-        Duration (s) where the line touches the profile: the tangent point of a smooth
-        profile, or the left breakpoint of the segment of a piecewise-linear profile.
-
-    Notes
-    -----
-    Sign convention. The cut is the line ``y = slope * t + offset`` (J; ``slope`` in W,
-    ``offset`` in J) and stands for the MILP constraint ``E_i >= offset + slope * dm_i``.
-    The thesis prints eq. (3.37) as ``offset_it <= E_i + slope_it * dm_i``, i.e.
-    ``E_i >= offset_it - slope_it * dm_i``, so for (3.37) as printed:
-
-    * ``offset_it = offset`` (:attr:`thesis_offset`),
-    * ``slope_it = -slope`` (:attr:`thesis_slope`).
-
-    (The thesis's text writes a tangent as ``y = slope_it x + offset_it``, i.e. with this
-    class's sign; the printed (3.37) is only right with the slope negated, as above.) For a
-    tangent of a decreasing profile (fast movements cost more) ``slope < 0`` and
-    ``thesis_slope > 0``.
-    """
-
-    slope: float
-    offset: float
-    at: float
-
-    def __post_init__(self) -> None:
-        for name in ("slope", "offset", "at"):
-            value = float(getattr(self, name))
-            if not math.isfinite(value):
-                raise ValueError(f"Cut.{name} must be finite, got {value!r}")
-            object.__setattr__(self, name, value)
-
-    @overload
-    def __call__(self, t: float) -> float: ...
-    @overload
-    def __call__(self, t: FloatArray) -> FloatArray: ...
-    def __call__(self, t: float | FloatArray) -> float | FloatArray:
-        """Value ``offset + slope * t`` of the line (J) at ``t`` (s)."""
-        if np.ndim(t) == 0:
-            return self.offset + self.slope * float(t)
-        return self.offset + self.slope * np.asarray(t, dtype=np.float64)
-
-    @property
-    def thesis_slope(self) -> float:
-        """The thesis's ``slope_it`` of eq. (3.37): ``-slope`` (W)."""
-        return -self.slope
-
-    @property
-    def thesis_offset(self) -> float:
-        """The thesis's ``offset_it`` of eq. (3.37): ``offset`` (J)."""
-        return self.offset
-
-
-def _tangent_cut(f: LaurentPolynomial, t: float) -> Cut:
-    slope = f.derivative(t)
-    return Cut(slope=slope, offset=f(t) - slope * t, at=t)
-
-
-def _envelope_breaks(cuts: Sequence[Cut]) -> FloatArray:
-    """Breakpoints of the upper envelope ``max_k cut_k(t)`` over the real line, ascending."""
-    slopes = np.array([c.slope for c in cuts])
-    offsets = np.array([c.offset for c in cuts])
-    order = np.lexsort((offsets, slopes))  # by slope, ties by offset
-    hull: list[int] = []
-    for i in order:
-        if hull and slopes[hull[-1]] == slopes[i]:
-            hull.pop()  # same slope, lower (or equal) offset: never above line i
-        while len(hull) >= 2:
-            a, b = hull[-2], hull[-1]
-            # b is redundant if line i overtakes a no later than b does.
-            if (offsets[a] - offsets[i]) * (slopes[b] - slopes[a]) <= (offsets[a] - offsets[b]) * (
-                slopes[i] - slopes[a]
-            ):
-                hull.pop()
-            else:
-                break
-        hull.append(int(i))
-    breaks = [
-        (offsets[a] - offsets[b]) / (slopes[b] - slopes[a]) for a, b in itertools.pairwise(hull)
-    ]
-    return np.asarray(breaks, dtype=np.float64)
 
 
 @runtime_checkable
@@ -242,7 +133,7 @@ class _ProfileBase:
         lo, hi = self.domain
         parts = [np.linspace(lo, hi, _ERROR_GRID if hi > lo else 1), self._critical_points()]
         if cuts:
-            parts.append(_envelope_breaks(cuts))
+            parts.append(envelope_breaks(cuts))
             parts.append(np.array([c.at for c in cuts]))
         points = np.concatenate(parts)
         # sorted, not deduplicated: np.unique would import numpy.ma (start-up), and
@@ -428,7 +319,7 @@ class PolynomialProfile(_ProfileBase):
         lo, hi = self._domain
         f = self._polynomial
         if hi == lo:
-            return [_tangent_cut(f, lo)]
+            return [tangent_cut(f, lo)]
         noise = self.numerical_noise
         target = tol - noise
         if target <= noise:
@@ -445,7 +336,7 @@ class PolynomialProfile(_ProfileBase):
                 x = 0.5 * (c1.at + c2.at)
             return f(x) - max(c1(x), c2(x)), x
 
-        cuts = {lo: _tangent_cut(f, lo), hi: _tangent_cut(f, hi)}
+        cuts = {lo: tangent_cut(f, lo), hi: tangent_cut(f, hi)}
         g, x = gap(cuts[lo], cuts[hi])
         heap: list[tuple[float, float, float, float]] = [(-g, x, lo, hi)]
         while heap:
@@ -458,7 +349,7 @@ class PolynomialProfile(_ProfileBase):
                     f"{self._domain} for f = {f} (gap still {-neg_gap:.3g} J); use a larger "
                     "tolerance"
                 )
-            cuts[x] = _tangent_cut(f, x)
+            cuts[x] = tangent_cut(f, x)
             for a, b in ((left, x), (x, right)):
                 g, y = gap(cuts[a], cuts[b])
                 heapq.heappush(heap, (-g, y, a, b))
@@ -675,7 +566,7 @@ def make_profile(
     lo, hi = profile.domain
     t = np.linspace(lo, hi, ENVELOPE_SAMPLES)
     e = polynomial(t)
-    hull = _lower_hull(t, e)
+    hull = lower_hull(t, e)
     envelope = PiecewiseLinearProfile(list(zip(t[hull].tolist(), e[hull].tolist(), strict=True)))
     value, at = profile.min_second_derivative
     gap = float(np.max(e - envelope(t)))
@@ -803,7 +694,7 @@ def estimator_profile(
     points.append((float(d_max), float(e_dmax)))
     t = np.array([p[0] for p in points])
     e = np.array([p[1] for p in points])
-    hull = _lower_hull(t, e)
+    hull = lower_hull(t, e)
     if len(hull) < len(points):
         label = f"estimator profile {name!r}" if name else "estimator profile"
         warnings.warn(
