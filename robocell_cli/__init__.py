@@ -65,6 +65,7 @@ if TYPE_CHECKING:
     )
     from robocell_cli.importers.bukata import import_bukata
     from robocell_cli.milp.result import SolveStatus
+    from robocell_cli.output import plots
     from robocell_cli.schedule import Schedule, load_schedule
     from robocell_cli.solve.anytime import AnytimeOptions
     from robocell_cli.solve.checker import CheckReport
@@ -177,6 +178,7 @@ __all__ = [
     "measure_cell",
     "optimise",
     "optimise_anytime",
+    "plots",
     "simulate",
     "simulators",
 ]
@@ -186,6 +188,9 @@ def __getattr__(name: str) -> Any:
     if name == "simulators":
         # the registry module: create, available, register, default_for
         return importlib.import_module("robocell_cli.simulators")
+    if name == "plots":
+        # the figures (matplotlib): gantt(result, ax=None), power(result, ax=None), ...
+        return importlib.import_module("robocell_cli.output.plots")
     module = _EXPORTS.get(name)
     if module is None:
         raise AttributeError(f"module 'robocell_cli' has no attribute {name!r}")

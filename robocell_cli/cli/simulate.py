@@ -125,7 +125,7 @@ def simulate(
         from robocell_cli.cell.graph import build_graph
         from robocell_cli.output import plots
 
-        plots.save(plots.gantt(build_graph(model), run.schedule, outcome.collisions), plot)
+        plots.save(plots.gantt_chart(build_graph(model), run.schedule, outcome.collisions), plot)
     if out is not None:
         write_atomic(out, text + "\n")
     if is_stdout(out):  # stdout holds the JSON document alone

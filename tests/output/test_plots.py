@@ -13,6 +13,7 @@ import matplotlib.image as mpimg
 import numpy as np
 import pytest
 from matplotlib.artist import Artist
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import FancyArrowPatch, Rectangle
@@ -73,18 +74,20 @@ def turntable() -> tuple[CellGraph, Schedule]:
     return graph, out.schedule
 
 
-def _artists(fig: Figure) -> Iterator[Artist]:
-    for ax in fig.axes:
+def _artists(where: Figure | Axes) -> Iterator[Artist]:
+    """The patches, lines, texts and collections of every axes of a figure, or of one axes."""
+    for ax in where.axes if isinstance(where, Figure) else [where]:
         yield from ax.patches
         yield from ax.lines
         yield from ax.texts
         yield from ax.collections
 
 
-def tagged(fig: Figure, kind: str) -> list[tuple[tuple[str, ...], Any]]:
-    """(tag fields after the kind, artist) of every artist tagged ``kind``."""
+def tagged(where: Figure | Axes, kind: str) -> list[tuple[tuple[str, ...], Any]]:
+    """(tag fields after the kind, artist) of every artist tagged ``kind`` (of a figure or
+    of one of its axes)."""
     out = []
-    for artist in _artists(fig):
+    for artist in _artists(where):
         tag = plots.artist_tag(artist)
         if tag is not None and tag[0] == kind:
             out.append((tag[1:], artist))
@@ -172,7 +175,7 @@ def step_integral(line: Line2D) -> float:
 def test_gantt_one_bar_per_nonzero_phase_at_its_interval(
     fig21: CellGraph, energy_schedule: Schedule
 ) -> None:
-    fig = plots.gantt(fig21, energy_schedule)
+    fig = plots.gantt_chart(fig21, energy_schedule)
     bars = tagged(fig, "bar")
     expected = expected_bars(energy_schedule)
     assert Counter(t[0] for t, _ in bars) == Counter(kind for kind, _ in expected)
@@ -203,7 +206,7 @@ def test_gantt_labels_drop_the_robot_name_where_only_that_fits(tmp_path: Path) -
     graph = build_graph(load_cell(path))
     out = optimise_time(graph)
     assert out.schedule is not None and out.schedule.cycle_time == pytest.approx(24.0)
-    fig = plots.gantt(graph, out.schedule)
+    fig = plots.gantt_chart(graph, out.schedule)
     shown = {fields[0]: text.get_text() for fields, text in tagged(fig, "name")}
     assert shown == {n: n.removeprefix("Robot 0-") for n in names}
     from robocell_cli.output.plots.gantt import _without_robot
@@ -213,7 +216,7 @@ def test_gantt_labels_drop_the_robot_name_where_only_that_fits(tmp_path: Path) -
 
 
 def test_gantt_axes_title_legend_and_names(fig21: CellGraph, energy_schedule: Schedule) -> None:
-    fig = plots.gantt(fig21, energy_schedule)
+    fig = plots.gantt_chart(fig21, energy_schedule)
     (ax,) = fig.axes
     assert ax.get_xlabel() == "time (s)"
     assert ax.get_xlim() == pytest.approx((0.0, 14.0))
@@ -230,7 +233,7 @@ def test_gantt_link_arrows(
     fig21: CellGraph, energy_schedule: Schedule, turntable: tuple[CellGraph, Schedule]
 ) -> None:
     for graph, schedule in ((fig21, energy_schedule), turntable):
-        arrows = tagged(plots.gantt(graph, schedule), "link")
+        arrows = tagged(plots.gantt_chart(graph, schedule), "link")
         assert len(arrows) == len(graph.links) > 0
         assert all(isinstance(a, FancyArrowPatch) for _, a in arrows)
         assert sorted(t[0] for t, _ in arrows) == [str(k) for k in range(len(graph.links))]
@@ -238,16 +241,16 @@ def test_gantt_link_arrows(
 
 def test_gantt_entity_rows(turntable: tuple[CellGraph, Schedule]) -> None:
     graph, schedule = turntable
-    fig = plots.gantt(graph, schedule)
+    fig = plots.gantt_chart(graph, schedule)
     labels = [t.get_text() for t in fig.axes[0].get_yticklabels()]
     assert labels == ["loader", "table (entity)", "welder"]
     assert len(tagged(fig, "bar")) == len(expected_bars(schedule))
 
 
 def test_gantt_collision_spans(fig21: CellGraph, fast_schedule: Schedule) -> None:
-    assert tagged(plots.gantt(fig21, fast_schedule), "collision") == []
+    assert tagged(plots.gantt_chart(fig21, fast_schedule), "collision") == []
     collision = Collision("B2", "M", "C2", "M", 7.0, 9.0)
-    fig = plots.gantt(fig21, fast_schedule, [collision])
+    fig = plots.gantt_chart(fig21, fast_schedule, [collision])
     ((tag, span),) = tagged(fig, "collision")
     assert tag == ("0", "0")
     assert extent(span) == pytest.approx((7.0, 9.0), abs=TOL)
@@ -271,7 +274,7 @@ def test_gantt_collision_tags_never_overlap_each_other_or_the_title() -> None:
     run = rc.simulate(load_cell(example("body-welding")))
     collisions = run.result.collisions
     assert len(collisions) == 6
-    fig = plots.gantt(build_graph(run.cell), run.schedule, collisions)
+    fig = plots.gantt_chart(build_graph(run.cell), run.schedule, collisions)
     canvas = FigureCanvasAgg(fig)
     canvas.draw()
     renderer = canvas.get_renderer()
@@ -293,7 +296,7 @@ def test_gantt_collision_tags_never_overlap_each_other_or_the_title() -> None:
 def test_gantt_collision_across_cycle_end_is_split(
     fig21: CellGraph, fast_schedule: Schedule
 ) -> None:
-    fig = plots.gantt(fig21, fast_schedule, [Collision("B2", "M", "C2", "M", 9.0, 11.0)])
+    fig = plots.gantt_chart(fig21, fast_schedule, [Collision("B2", "M", "C2", "M", 9.0, 11.0)])
     spans = sorted(extent(s) for _, s in tagged(fig, "collision"))
     assert spans == [pytest.approx((0.0, 1.0)), pytest.approx((9.0, 10.0))]
 
@@ -301,7 +304,7 @@ def test_gantt_collision_across_cycle_end_is_split(
 def test_gantt_resolutions_outline_both_phases(fig21: CellGraph, energy_schedule: Schedule) -> None:
     resolutions = energy_schedule.resolution_objects(fig21)
     assert len(resolutions) == 1
-    fig = plots.gantt(fig21, energy_schedule, resolutions=resolutions)
+    fig = plots.gantt_chart(fig21, energy_schedule, resolutions=resolutions)
     outlines = {t[1]: r for t, r in tagged(fig, "resolution")}
     assert set(outlines) == {"first", "second"}
     res = resolutions[0]
@@ -322,7 +325,7 @@ def test_gantt_free_phase_bars_wrap_into_the_cycle(
     """Everything 5 s later: phases past 14 s continue at 0, lengths unchanged."""
     omega = energy_schedule.cycle_time
     moved = shifted(energy_schedule, 5.0)
-    bars = tagged(plots.gantt(fig21, moved), "bar")
+    bars = tagged(plots.gantt_chart(fig21, moved), "bar")
     pieces: dict[tuple[str, str], list[tuple[float, float]]] = {}
     for (kind, name, _), rect in bars:
         x0, x1 = extent(rect)
@@ -348,7 +351,7 @@ def test_gantt_free_phase_bars_wrap_into_the_cycle(
 
 def test_gantt_initial_wait_is_hatched(turntable: tuple[CellGraph, Schedule]) -> None:
     graph, schedule = turntable
-    waits = tagged(plots.gantt(graph, schedule), "bar")
+    waits = tagged(plots.gantt_chart(graph, schedule), "bar")
     initial = [r for t, r in waits if t[0] == "initial_wait"]
     assert [r.get_hatch() for r in initial] == ["///", "///"]  # table and welder
     assert all(r.get_hatch() is None for t, r in waits if t[0] != "initial_wait")
@@ -357,7 +360,7 @@ def test_gantt_initial_wait_is_hatched(turntable: tuple[CellGraph, Schedule]) ->
 def test_gantt_rejects_mismatched_schedule(fig21: CellGraph, energy_schedule: Schedule) -> None:
     broken = replace(energy_schedule, robots=energy_schedule.robots[:-1])
     with pytest.raises(ValueError, match="robots"):
-        plots.gantt(fig21, broken)
+        plots.gantt_chart(fig21, broken)
 
 
 # --------------------------------------------------------------------------------------------
@@ -368,7 +371,7 @@ def test_gantt_rejects_mismatched_schedule(fig21: CellGraph, energy_schedule: Sc
 def test_profiles_panels_cuts_and_chosen(
     fig21: CellGraph, energies: dict[int, VertexEnergy], energy_schedule: Schedule
 ) -> None:
-    fig = plots.profiles(energies, fig21, energy_schedule)
+    fig = plots.profile_grid(energies, fig21, energy_schedule)
     assert len(fig.axes) == len(energies) == 5
     for ax in fig.axes:
         assert ax.get_xlabel() == "duration (s)" and ax.get_ylabel() == "energy (J)"
@@ -397,7 +400,7 @@ def test_profiles_draw_the_chosen_path_and_the_others_faintly() -> None:
     result = rc.optimise(load_cell(example("assembly-free-order")))
     assert result.schedule is not None and result.graph is not None
     energies = result.energy_model.vertices
-    fig = plots.profiles(energies, result.graph, result.schedule)
+    fig = plots.profile_grid(energies, result.graph, result.schedule)
     curves = {name: line for (name,), line in tagged(fig, "curve")}
     marks = {name: line for (name,), line in tagged(fig, "chosen")}
     others = Counter(fields[0] for fields, _ in tagged(fig, "other-path"))
@@ -467,7 +470,7 @@ def test_profiles_samples(
     fig21: CellGraph, energies: dict[int, VertexEnergy], turntable: tuple[CellGraph, Schedule]
 ) -> None:
     given = {"B1": [(1.0, 5600.0), (2.0, 3500.0), (3.0, 3100.0)]}
-    fig = plots.profiles(energies, fig21, samples=given)
+    fig = plots.profile_grid(energies, fig21, samples=given)
     ((tag, line),) = tagged(fig, "samples")
     assert tag == ("B1",)
     assert list(line.get_xdata()) == [1.0, 2.0, 3.0]
@@ -475,7 +478,7 @@ def test_profiles_samples(
     assert tagged(fig, "chosen") == []
     # by default the cell's own samples
     graph, schedule = turntable
-    fig = plots.profiles(measured_energy(graph), graph, schedule)
+    fig = plots.profile_grid(measured_energy(graph), graph, schedule)
     sampled = {t[0] for t, _ in tagged(fig, "samples")}
     cell_sampled = {
         v.name for r in graph.cell.robots for v in r.vertices if v.samples and v.samples[0].energy
@@ -485,7 +488,7 @@ def test_profiles_samples(
 
 def test_profiles_needs_energies(fig21: CellGraph) -> None:
     with pytest.raises(ValueError, match="no vertex energies"):
-        plots.profiles({}, fig21)
+        plots.profile_grid({}, fig21)
 
 
 # --------------------------------------------------------------------------------------------
@@ -502,7 +505,7 @@ def test_power_integral_is_the_schedule_energy(
     for schedule in (energy_schedule, fast_schedule):
         total = schedule_energy(schedule)
         assert total is not None
-        fig = plots.power(fig21, schedule, energies)
+        fig = plots.power_chart(fig21, schedule, energies)
         assert step_integral(total_line(fig)) == pytest.approx(total, rel=1e-9)
         curve = plots.power_curve(fig21, schedule, energies)
         assert curve.times[0] == 0.0 and curve.times[-1] == schedule.cycle_time
@@ -544,7 +547,7 @@ def test_power_total_has_no_sliver_where_phases_meet_up_to_float_noise() -> None
     assert curve.times[-1] == result.schedule.cycle_time
     stacked = np.sum(np.array(list(curve.robots.values())), axis=0)
     assert np.array_equal(stacked, curve.total)
-    fig = plots.power(result.graph, result.schedule, energies)
+    fig = plots.power_chart(result.graph, result.schedule, energies)
     line = total_line(fig)
     drawn = np.asarray(line.get_ydata(), dtype=float)[:-1]
     assert np.allclose(drawn, stacked, rtol=1e-12)
@@ -562,7 +565,7 @@ def test_power_free_phase_and_initial_wait(
     assert curve.energy() == pytest.approx(schedule_energy(energy_schedule), rel=1e-9)
     graph, schedule = turntable  # table and welder start with an initial wait
     assert any(r.initial_wait > 0 for r in schedule.robots)
-    fig = plots.power(graph, schedule, measured_energy(graph))
+    fig = plots.power_chart(graph, schedule, measured_energy(graph))
     assert step_integral(total_line(fig)) == pytest.approx(schedule_energy(schedule), rel=1e-9)
 
 
@@ -571,9 +574,10 @@ def test_power_idle_mode() -> None:
     out = optimise_energy(graph, 6.0)
     assert out.schedule is not None and out.schedule.vertex("v").idle_mode == "brakes"
     energy = measured_energy(graph)
-    fig = plots.power(graph, out.schedule, energy)
+    fig = plots.power_chart(graph, out.schedule, energy)
     assert step_integral(total_line(fig)) == pytest.approx(100.0 + 4 * 100.0, rel=1e-9)
-    hatches = {t[0]: r.get_hatch() for t, r in tagged(plots.gantt(graph, out.schedule), "bar")}
+    chart = plots.gantt_chart(graph, out.schedule)
+    hatches = {t[0]: r.get_hatch() for t, r in tagged(chart, "bar")}
     assert "xx" in {hatches.get("post_wait"), hatches.get("complementary_wait")}
 
 
@@ -582,7 +586,7 @@ def test_power_needs_every_vertex_energy(
 ) -> None:
     partial = {i: ve for i, ve in energies.items() if ve.name != "B2"}
     with pytest.raises(ValueError, match="B2"):
-        plots.power(fig21, energy_schedule, partial)
+        plots.power_chart(fig21, energy_schedule, partial)
 
 
 # --------------------------------------------------------------------------------------------
@@ -643,7 +647,7 @@ def test_runs_one_panel_per_cell_markers_not_joined_coinciding_labels_merged() -
 def test_save_png_decodes_at_the_figure_size(
     tmp_path: Path, fig21: CellGraph, energy_schedule: Schedule
 ) -> None:
-    fig = plots.gantt(fig21, energy_schedule)
+    fig = plots.gantt_chart(fig21, energy_schedule)
     path = tmp_path / "sub" / "gantt.png"
     plots.save(fig, path)
     image = mpimg.imread(path)
@@ -661,7 +665,7 @@ def test_save_svg_is_xml_and_deterministic(
     outputs = []
     for k in range(2):
         path = tmp_path / f"gantt{k}.SVG"
-        plots.save(plots.gantt(fig21, energy_schedule, collisions, resolutions), path)
+        plots.save(plots.gantt_chart(fig21, energy_schedule, collisions, resolutions), path)
         outputs.append(path.read_bytes())
     assert outputs[0] == outputs[1]
     root = ET.fromstring(outputs[0])
@@ -715,7 +719,7 @@ def test_a_legend_of_many_collisions_fits_the_figure() -> None:
     cell = rc.cell_from_dict(make_cell(12, 25, 24, 300, 1))
     run = rc.simulate(cell)
     assert len(run.result.collisions) == 13
-    fig = plots.gantt(build_graph(run.cell), run.schedule, run.result.collisions)
+    fig = plots.gantt_chart(build_graph(run.cell), run.schedule, run.result.collisions)
     canvas = FigureCanvasAgg(fig)
     canvas.draw()
     (legend,) = fig.legends

@@ -12,9 +12,10 @@ from matplotlib.figure import Figure
 from robocell_cli.cell.graph import CellGraph, Resolution
 from robocell_cli.energy.sources import VertexEnergy
 from robocell_cli.io import write_atomic
-from robocell_cli.output.plots.gantt import gantt
-from robocell_cli.output.plots.power import power
+from robocell_cli.output.plots.gantt import gantt_chart
+from robocell_cli.output.plots.power import power_chart
 from robocell_cli.output.plots.profiles import profile_pages
+from robocell_cli.output.plots.result import drawable, result_energies
 from robocell_cli.output.plots.style import style
 from robocell_cli.schedule import Schedule
 from robocell_cli.simulators.base import Collision
@@ -87,7 +88,7 @@ def write_schedule_plots(
     if suffix not in (".png", ".svg"):
         raise ValueError(f"plot file must end in .png or .svg, got {str(path)!r}")
     paths = schedule_plot_paths(path)
-    save(gantt(graph, schedule, collisions, resolutions), paths["gantt"])
+    save(gantt_chart(graph, schedule, collisions, resolutions), paths["gantt"])
     written = [paths["gantt"]]
     if energies:
         pages = profile_pages(energies, graph, schedule)
@@ -97,7 +98,7 @@ def write_schedule_plots(
                 target = target.with_name(f"{target.stem}-{n + 1}{target.suffix}")
             save(fig, target)
             written.append(target)
-        save(power(graph, schedule, energies), paths["power"])
+        save(power_chart(graph, schedule, energies), paths["power"])
         written.append(paths["power"])
     return written
 
@@ -113,14 +114,12 @@ def write_result_plots(path: str | Path, result: Result) -> list[Path]:
     ValueError
         If the result has no schedule (or no graph) to draw, or ``path`` is not .png/.svg.
     """
-    if result.schedule is None or result.graph is None:
-        raise ValueError("the result has no schedule to draw")
-    energies = result.energy_model.vertices if result.energy_model is not None else None
+    graph, schedule = drawable(result)
     return write_schedule_plots(
         path,
-        result.graph,
-        result.schedule,
-        energies,
+        graph,
+        schedule,
+        result_energies(result),
         result.collisions,
         list(result.resolutions),
     )

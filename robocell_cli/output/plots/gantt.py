@@ -1,4 +1,5 @@
-"""The Gantt chart of one cycle of a schedule (:func:`gantt`).
+"""The Gantt chart of one cycle of a schedule: of a result (:func:`gantt`) or of a graph
+and a schedule (:func:`gantt_chart`).
 
 Where things are in time comes from :mod:`robocell_cli.schedule.timeline` (the pieces of each
 robot's cycle, the cyclic wrap, the events of links); this module only draws them.
@@ -9,11 +10,13 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from matplotlib.artist import Artist
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import FancyArrowPatch, Patch, Rectangle
 
 from robocell_cli.cell.graph import CellGraph, Resolution
+from robocell_cli.output.plots.result import drawable
 from robocell_cli.output.plots.style import (
     BLACK,
     BLUE,
@@ -23,7 +26,9 @@ from robocell_cli.output.plots.style import (
     PURPLE,
     SKY,
     YELLOW,
+    figure_axes,
     legend_below,
+    legend_beside,
     style,
     tag,
 )
@@ -38,6 +43,7 @@ from robocell_cli.schedule.timeline import (
     wrap_point,
 )
 from robocell_cli.simulators.base import Collision
+from robocell_cli.solve.result import Result
 
 PHASE_COLOURS: dict[str, str] = {
     "prior_wait": SKY,
@@ -98,11 +104,40 @@ def _without_robot(vertex: str, robot: str) -> str:
     return vertex
 
 
-def gantt(
+def gantt(result: Result, ax: Axes | None = None) -> Figure:
+    """Gantt chart of one cycle of a result's schedule: :func:`gantt_chart` of its graph,
+    its schedule, the collisions left in its final simulation
+    (:attr:`Result.collisions <robocell_cli.solve.result.Result.collisions>`) and its
+    collision resolutions.
+
+    Parameters
+    ----------
+    result : Result
+        A result with a schedule (:func:`robocell_cli.optimise`).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into (the legend goes right of them); ``None`` (default): a new figure.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn on: the new one, or the one ``ax`` is on.
+
+    Raises
+    ------
+    ValueError
+        If the result has no schedule to draw.
+    """
+    graph, schedule = drawable(result)
+    return gantt_chart(graph, schedule, result.collisions, result.resolutions, ax=ax)
+
+
+def gantt_chart(
     graph: CellGraph,
     schedule: Schedule,
     collisions: Sequence[Collision] = (),
     resolutions: Sequence[Resolution] = (),
+    *,
+    ax: Axes | None = None,
 ) -> Figure:
     """Gantt chart of one cycle of a schedule.
 
@@ -132,11 +167,16 @@ def gantt(
         Resolved collisions (e.g. ``schedule.resolution_objects(graph)`` or
         :attr:`robocell_cli.solve.result.Result.resolutions`): dashed outlines around both
         phases of each (around the parts of them in a fractional cut's windows).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into (the legend goes right of them; names are put on the bars that
+        are wide enough in these axes); ``None`` (default): a new figure with the legend
+        below.
 
     Returns
     -------
     matplotlib.figure.Figure
-        The chart; x axis ``time (s)`` from 0 to the cycle time.
+        The chart; x axis ``time (s)`` from 0 to the cycle time.  The new figure, or the
+        one ``ax`` is on.
 
     Raises
     ------
@@ -148,9 +188,12 @@ def gantt(
     omega = cycle_of(graph, schedule)
     rows = len(graph.robots)
     with style():
-        fig = Figure(figsize=(10.0, 1.9 + 0.55 * rows), layout="constrained")
-        ax = fig.add_subplot()
-        px_per_s = 0.82 * fig.get_figwidth() * fig.dpi / omega
+        given = ax is not None
+        fig, ax = figure_axes(ax, (10.0, 1.9 + 0.55 * rows))
+        # the axes' width in pixels: of a new figure about 82 % of it (the rest is margins
+        # and the robots' names), of given axes their extent now
+        width_px = ax.get_window_extent().width if given else 0.82 * fig.get_figwidth() * fig.dpi
+        px_per_s = width_px / omega
         half = _BAR_HEIGHT / 2.0
 
         any_idle = False
@@ -329,5 +372,8 @@ def gantt(
             if len(collisions) > len(shown):
                 more = len(collisions) - len(shown)
                 handles.append(Patch(visible=False, label=f"and {more} more"))
-        legend_below(fig, handles)
+        if given:
+            legend_beside(ax, handles)
+        else:
+            legend_below(fig, handles)
     return fig

@@ -9,7 +9,7 @@ from collections.abc import Mapping, Sequence
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from robocell_cli.output.plots.style import BLUE, style, tag
+from robocell_cli.output.plots.style import BLUE, figure_axes, style, tag
 
 
 def _finite(points: Sequence[tuple[float, float]]) -> list[tuple[float, float]]:
@@ -53,8 +53,12 @@ def pareto(
     cell: str | None = None,
     energy: str = "energy",
     bounds: Sequence[tuple[float, float]] = (),
+    ax: Axes | None = None,
 ) -> Figure:
     """Energy per cycle against cycle time, e.g. for a sweep of cycle times.
+
+    A front is many results (a sweep's, e.g. :func:`robocell_cli.studies.experiment.pareto`'s
+    points), not one, so it takes its points rather than a result.
 
     Parameters
     ----------
@@ -68,11 +72,14 @@ def pareto(
     bounds : sequence of (float, float)
         ``(cycle time s, proven lower bound J)`` of the same energy where a solve that did
         not prove its optimum gave one (an anytime sweep): drawn dashed, in the legend.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into; ``None`` (default): a new figure.
 
     Returns
     -------
     matplotlib.figure.Figure
-        Markers joined by a line; ``cycle time (s)`` against ``ENERGY (J)``.
+        Markers joined by a line; ``cycle time (s)`` against ``ENERGY (J)``.  The new
+        figure, or the one ``ax`` is on.
 
     Raises
     ------
@@ -81,9 +88,8 @@ def pareto(
     """
     ordered = _finite(points)
     with style():
-        fig = Figure(figsize=(6.0, 4.0), layout="constrained")
-        ax = fig.add_subplot()
-        ax.plot(
+        fig, ax = figure_axes(ax, (6.0, 4.0))
+        (front,) = ax.plot(
             [p[0] for p in ordered],
             [p[1] for p in ordered],
             color=BLUE,
@@ -106,7 +112,7 @@ def pareto(
                 label=tag("pareto-bound"),
             )
             ax.legend(
-                [ax.lines[0], bound_line],
+                [front, bound_line],
                 [f"best {energy} found", f"proven lower bound of the {energy}"],
                 loc="best",
                 fontsize="small",

@@ -1,4 +1,5 @@
-"""The cell's power over one cycle, stacked per robot (:func:`power`).
+"""The cell's power over one cycle, stacked per robot: of a result (:func:`power`) or of a
+graph, a schedule and vertex energies (:func:`power_chart`).
 
 The curve itself is :func:`robocell_cli.schedule.energy.power_curve`; this module draws it.
 """
@@ -9,20 +10,65 @@ from collections.abc import Mapping
 
 import numpy as np
 from matplotlib.artist import Artist
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from robocell_cli.cell.graph import CellGraph
 from robocell_cli.energy.sources import VertexEnergy
-from robocell_cli.output.plots.style import BLACK, ROBOT_COLOURS, legend_below, style, tag
+from robocell_cli.output.plots.result import drawable, required_energies
+from robocell_cli.output.plots.style import (
+    BLACK,
+    ROBOT_COLOURS,
+    figure_axes,
+    legend_below,
+    legend_beside,
+    style,
+    tag,
+)
 from robocell_cli.schedule import Schedule
 from robocell_cli.schedule.energy import FloatArray, power_curve
+from robocell_cli.solve.result import Result
 
 _HATCHES = ("", "///", "...", "xxx")
 """Hatches of the robots' areas: none for the first len(ROBOT_COLOURS) robots, then one per
 round of the palette."""
 
 
-def power(graph: CellGraph, schedule: Schedule, energies: Mapping[int, VertexEnergy]) -> Figure:
+def power(result: Result, ax: Axes | None = None) -> Figure:
+    """The power over one cycle of a result's schedule (W), stacked per robot, with the
+    cell's total: :func:`power_chart` of its graph, its schedule and the vertex energies of
+    the energy model it was optimised with (:attr:`Result.energy_model
+    <robocell_cli.solve.result.Result.energy_model>`), so the integral of the total is
+    ``result.energy.evaluated``.
+
+    Parameters
+    ----------
+    result : Result
+        A result with a schedule and an energy model (:func:`robocell_cli.optimise`).
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into (the legend goes right of them); ``None`` (default): a new figure.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn on: the new one, or the one ``ax`` is on.
+
+    Raises
+    ------
+    ValueError
+        If the result has no schedule or no energy model.
+    """
+    graph, schedule = drawable(result)
+    return power_chart(graph, schedule, required_energies(result, "power"), ax=ax)
+
+
+def power_chart(
+    graph: CellGraph,
+    schedule: Schedule,
+    energies: Mapping[int, VertexEnergy],
+    *,
+    ax: Axes | None = None,
+) -> Figure:
     """The cell's power over one cycle (W), stacked per robot, with the cell's total.
 
     Each robot's power is piecewise constant: P_N during prior waits, P_W during post- and
@@ -39,12 +85,15 @@ def power(graph: CellGraph, schedule: Schedule, energies: Mapping[int, VertexEne
         The schedule.
     energies : mapping of int to VertexEnergy
         Energy of every real vertex.
+    ax : matplotlib.axes.Axes, optional
+        Axes to draw into (the legend goes right of them); ``None`` (default): a new
+        figure with the legend below.
 
     Returns
     -------
     matplotlib.figure.Figure
         Stacked areas per robot and a black step line for the total; ``time (s)`` from 0
-        to the cycle time against ``power (W)``.
+        to the cycle time against ``power (W)``.  The new figure, or the one ``ax`` is on.
 
     Raises
     ------
@@ -59,8 +108,8 @@ def power(graph: CellGraph, schedule: Schedule, energies: Mapping[int, VertexEne
         return np.append(values, values[-1]) if values.size else np.zeros(1)
 
     with style():
-        fig = Figure(figsize=(10.0, 4.2), layout="constrained")
-        ax = fig.add_subplot()
+        given = ax is not None
+        fig, ax = figure_axes(ax, (10.0, 4.2))
         lower = np.zeros(x.size - 1, dtype=np.float64)
         handles: list[Artist] = []
         labels: list[str] = []
@@ -104,5 +153,8 @@ def power(graph: CellGraph, schedule: Schedule, energies: Mapping[int, VertexEne
         ax.set_title(
             f"{schedule.cell}: power over one cycle of {omega:.6g} s, {curve.energy():.6g} J"
         )
-        legend_below(fig, handles, labels, most=5)
+        if given:
+            legend_beside(ax, handles, labels)
+        else:
+            legend_below(fig, handles, labels, most=5)
     return fig

@@ -1,4 +1,6 @@
-"""The energy profiles of a cell's vertices, one small panel each (:func:`profiles`)."""
+"""The energy profiles of a cell's vertices, one small panel each: of a result
+(:func:`profiles`) or of vertex energies and a graph (:func:`profile_grid`, in pages:
+:func:`profile_pages`)."""
 
 from __future__ import annotations
 
@@ -12,6 +14,7 @@ from matplotlib.lines import Line2D
 
 from robocell_cli.cell.graph import CellGraph
 from robocell_cli.energy.sources import PathEnergy, VertexEnergy
+from robocell_cli.output.plots.result import drawable, required_energies
 from robocell_cli.output.plots.style import (
     BLACK,
     BLUE,
@@ -23,6 +26,7 @@ from robocell_cli.output.plots.style import (
     tag,
 )
 from robocell_cli.schedule import Schedule
+from robocell_cli.solve.result import Result
 
 
 def _cell_samples(graph: CellGraph) -> dict[str, list[tuple[float, float]]]:
@@ -48,7 +52,7 @@ def profile_pages(
     samples: Mapping[str, list[tuple[float, float]]] | None = None,
     per_page: int = PANELS_PER_PAGE,
 ) -> list[Figure]:
-    """:func:`profiles` in pages of at most ``per_page`` panels (in the graph's order), each
+    """:func:`profile_grid` in pages of at most ``per_page`` panels (in the graph's order), each
     titled ``page k of n``: a cell of 8 robots and 60 vertices is three pages of a readable
     size instead of one 5,100-px-tall figure.
 
@@ -62,7 +66,7 @@ def profile_pages(
     order = sorted(energies)
     chunks = [order[k : k + per_page] for k in range(0, len(order), per_page)] or [[]]
     return [
-        profiles(
+        profile_grid(
             {i: energies[i] for i in chunk},
             graph,
             schedule,
@@ -73,12 +77,65 @@ def profile_pages(
     ]
 
 
-def profiles(
+def profiles(result: Result, fig: Figure | None = None) -> Figure:
+    """The energy profiles a result was optimised with, one panel per vertex:
+    :func:`profile_grid` of the vertex energies of its energy model (:attr:`Result.energy_model
+    <robocell_cli.solve.result.Result.energy_model>`), its graph and its schedule (the
+    durations chosen), with the cell's samples.
+
+    The panels need axes of their own, so this figure takes a whole figure, not an axes:
+    ``fig``, e.g. ``matplotlib.pyplot.figure()``, must have no axes yet.  Every vertex is
+    on it (a large cell's panels come in pages with :func:`profile_pages`, as
+    ``optimise --plot`` writes them).
+
+    Parameters
+    ----------
+    result : Result
+        A result with a schedule and an energy model (:func:`robocell_cli.optimise`).
+    fig : matplotlib.figure.Figure, optional
+        An empty figure to draw into (given a constrained layout if it has no layout
+        engine); ``None`` (default): a new figure sized for the panels.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure drawn on.
+
+    Raises
+    ------
+    ValueError
+        If the result has no schedule or no energy model, or ``fig`` is not an empty
+        figure (an axes, or a figure with axes).
+    """
+    graph, schedule = drawable(result)
+    return profile_grid(required_energies(result, "profiles"), graph, schedule, fig=fig)
+
+
+def _empty_figure(fig: object) -> Figure:
+    """``fig``, checked to be a figure without axes, with a layout engine."""
+    if not isinstance(fig, Figure):
+        raise ValueError(
+            "the profiles draw one panel per vertex, so they take an empty figure (fig=...), "
+            f"not {type(fig).__name__}"
+        )
+    if fig.axes:
+        raise ValueError(
+            f"the profiles draw one panel per vertex into an empty figure; this one has "
+            f"{len(fig.axes)} axes already"
+        )
+    if fig.get_layout_engine() is None:
+        fig.set_layout_engine("constrained")  # room for the legend below the panels
+    return fig
+
+
+def profile_grid(
     energies: Mapping[int, VertexEnergy],
     graph: CellGraph,
     schedule: Schedule | None = None,
     samples: Mapping[str, list[tuple[float, float]]] | None = None,
     page: tuple[int, int] | None = None,
+    *,
+    fig: Figure | None = None,
 ) -> Figure:
     """A grid of small panels, one per vertex: its energy profile and what it rests on.
 
@@ -102,27 +159,33 @@ def profiles(
         takes the cell's samples that have energy; ``{}`` shows none.
     page : (int, int), optional
         ``(k, n)``: this is page k of n (said in the title; see :func:`profile_pages`).
+    fig : matplotlib.figure.Figure, optional
+        An empty figure to draw into (as :func:`profiles`); ``None`` (default): a new
+        figure sized for the panels.
 
     Returns
     -------
     matplotlib.figure.Figure
-        The panels, axes ``duration (s)`` and ``energy (J)``.
+        The panels, axes ``duration (s)`` and ``energy (J)``: the new figure or ``fig``.
 
     Raises
     ------
     ValueError
-        If ``energies`` is empty.
+        If ``energies`` is empty, or ``fig`` is not an empty figure.
     KeyError
         If the schedule lacks a vertex of ``energies``.
     """
     if not energies:
         raise ValueError("no vertex energies to plot")
+    if fig is not None:
+        fig = _empty_figure(fig)
     points = _cell_samples(graph) if samples is None else samples
     order = sorted(energies)
     ncols = min(4, len(order))
     nrows = math.ceil(len(order) / ncols)
     with style():
-        fig = Figure(figsize=(3.0 * ncols, 0.6 + 2.4 * nrows), layout="constrained")
+        if fig is None:
+            fig = Figure(figsize=(3.0 * ncols, 0.6 + 2.4 * nrows), layout="constrained")
         axes = fig.subplots(nrows, ncols, squeeze=False)
         for n, index in enumerate(order):
             ve = energies[index]

@@ -13,6 +13,7 @@ from typing import Any
 
 import matplotlib as mpl
 from matplotlib.artist import Artist
+from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.legend import Legend
 from matplotlib.typing import RcKeyType
@@ -128,3 +129,44 @@ def legend_below(
             return legend
         legend.remove()
         columns -= 1
+
+
+def root_figure(ax: Axes) -> Figure:
+    """The figure an axes is on (the root figure of a subfigure's axes).
+
+    Raises
+    ------
+    ValueError
+        If the axes are on no figure.
+    """
+    fig = ax.get_figure(root=True)
+    if not isinstance(fig, Figure):
+        raise ValueError("cannot draw into axes that are on no figure")
+    return fig
+
+
+def figure_axes(ax: Axes | None, figsize: tuple[float, float]) -> tuple[Figure, Axes]:
+    """A new figure of ``figsize`` (in, constrained layout) and its one axes, or, given
+    ``ax``, the figure it is on and ``ax`` itself.  Call inside :func:`style`."""
+    if ax is None:
+        fig = Figure(figsize=figsize, layout="constrained")
+        return fig, fig.add_subplot()
+    return root_figure(ax), ax
+
+
+def legend_beside(
+    ax: Axes, handles: Sequence[Artist], labels: Sequence[str] | None = None
+) -> Legend:
+    """A legend of one column right of the axes, outside them: the legend of a figure
+    drawn into axes the caller gave (another plot may be above or below them, so a legend
+    below the figure would be shared).  A constrained layout makes room for it."""
+    texts = list(labels) if labels is not None else [str(h.get_label()) for h in handles]
+    return ax.legend(
+        handles,
+        texts,
+        loc="upper left",
+        bbox_to_anchor=(1.01, 1.0),
+        borderaxespad=0.0,
+        fontsize="small",
+        frameon=False,
+    )
