@@ -22,8 +22,12 @@ the resolved path rather than as a parser message.
 from __future__ import annotations
 
 import math
+import os
+import sys
+import tempfile
 import xml.etree.ElementTree as ET
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
@@ -404,6 +408,49 @@ class UrdfArm:
 # ---------------------------------------------------------------------------------------
 
 
+@contextmanager
+def _native_stderr_captured() -> Iterator[list[str]]:
+    """Collect what native code (urdfdom, assimp) writes to file descriptor 2 meanwhile.
+
+    The list is filled when the block ends.  urdfdom reports the reason a URDF does not
+    parse only there; Pinocchio's exception just says the model is invalid.
+    """
+    captured: list[str] = []
+    sys.stderr.flush()
+    saved = os.dup(2)
+    with tempfile.TemporaryFile() as sink:
+        os.dup2(sink.fileno(), 2)
+        try:
+            yield captured
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            sink.seek(0)
+            captured.append(sink.read().decode("utf-8", errors="replace"))
+
+
+def _build(pin: Any, xml: str, urdf_file: Path, *, geometry: bool) -> tuple[Any, Any]:
+    """Pinocchio model (and collision geometry model) of a URDF text, or a UrdfError."""
+    failure: Exception | None = None
+    model = geometry_model = None
+    with _native_stderr_captured() as native_log:
+        try:
+            model = pin.buildModelFromXML(xml)
+            if geometry:
+                geometry_model = pin.buildGeomFromUrdfString(model, xml, pin.GeometryType.COLLISION)
+        except Exception as exc:  # Pinocchio raises ValueError or RuntimeError
+            failure = exc
+    if failure is not None:
+        details = [
+            line.strip().removeprefix("Error:").strip()
+            for line in "".join(native_log).splitlines()
+            if line.strip() and not line.strip().startswith("at line")
+        ]
+        reason = f" ({'; '.join(details)})" if details else ""
+        raise UrdfError(f"{urdf_file}: Pinocchio could not read the URDF: {failure}{reason}")
+    return model, geometry_model
+
+
 def _select_joints(
     model: Any, joints: Sequence[str] | None, urdf_joints: Mapping[str, _UrdfJoint], urdf: Path
 ) -> list[int]:
@@ -533,10 +580,7 @@ def load_arm(
     )
     _resolve_collision_meshes(links, urdf_file, packages)
 
-    try:
-        full_model = pin.buildModelFromXML(ET.tostring(root, encoding="unicode"))
-    except Exception as exc:  # Pinocchio raises ValueError or RuntimeError
-        raise UrdfError(f"{urdf_file}: Pinocchio could not read the URDF: {exc}") from None
+    full_model, _ = _build(pin, ET.tostring(root, encoding="unicode"), urdf_file, geometry=False)
     actuated = _select_joints(full_model, joints, urdf_joints, urdf_file)
     actuated_names = [str(full_model.names[j]) for j in actuated]
     for name in actuated_names:
@@ -553,13 +597,10 @@ def load_arm(
         for link_name in _descendants(urdf_joints[name].child, joint_list):
             if link_name not in moving and link_name in links:
                 moving.append(link_name)
-    apply_mass_model(mass_model, links, moving, urdf_file)
-    xml = ET.tostring(root, encoding="unicode")
-    try:
-        full_model = pin.buildModelFromXML(xml)
-        full_geometry = pin.buildGeomFromUrdfString(full_model, xml, pin.GeometryType.COLLISION)
-    except Exception as exc:
-        raise UrdfError(f"{urdf_file}: Pinocchio could not read the URDF: {exc}") from None
+    apply_mass_model(mass_model, links, moving, urdf_file, links_with_geometry)
+    full_model, full_geometry = _build(
+        pin, ET.tostring(root, encoding="unicode"), urdf_file, geometry=True
+    )
     locked = [
         j for j in range(1, full_model.njoints) if str(full_model.names[j]) not in actuated_names
     ]

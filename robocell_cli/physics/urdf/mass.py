@@ -58,8 +58,9 @@ class MassModel:
         Share of ``total_moving_mass_kg`` per URDF link name.  Links not named share the
         rest in proportion to their URDF masses; if every moving link is named, the shares
         must sum to 1.  ``None``: every link in proportion to its URDF mass.  A moving link
-        with no or a zero-mass inertial needs a share (it becomes a point mass at its
-        inertial origin, or at the link origin if it has no inertial).
+        with geometry but no or a zero-mass inertial needs a share (it becomes a point mass
+        at its inertial origin, or at the link origin if it has no inertial); massless links
+        without geometry (frames such as ``tool0``) stay massless.
     """
 
     kind: Literal["urdf", "data_sheet"] = "urdf"
@@ -191,6 +192,7 @@ def apply_mass_model(
     links: Mapping[str, ET.Element],
     moving_links: Sequence[str],
     urdf_file: Path,
+    links_with_geometry: frozenset[str] = frozenset(),
 ) -> None:
     """Rescale the moving links' ``<inertial>`` elements in place as ``mass_model`` says.
 
@@ -204,12 +206,16 @@ def apply_mass_model(
         Names of the links the actuated joints move.
     urdf_file
         For the messages.
+    links_with_geometry
+        Links with a visual or collision element.  A massless moving link without geometry
+        (a frame such as ``tool0`` or ``flange``) stays massless; one with geometry needs a
+        share in ``mass_model.fractions``.
 
     Raises
     ------
     UrdfError
-        A share for a link that is not moving, shares over 1, or a moving link without mass
-        and without a share.
+        A share for a link that is not moving, shares over 1, or a moving link with geometry
+        but without mass and without a share.
     """
     if mass_model.kind == "urdf":
         return
@@ -226,7 +232,12 @@ def apply_mass_model(
     for name in moving_links:
         inertial = read_inertial(links[name], urdf_file)
         urdf_masses[name] = 0.0 if inertial is None else inertial.mass_kg
-    rest = [name for name in moving_links if name not in fractions]
+    frames = {
+        name
+        for name in moving_links
+        if urdf_masses[name] <= 0.0 and name not in links_with_geometry and name not in fractions
+    }
+    rest = [name for name in moving_links if name not in fractions and name not in frames]
     rest_share = 1.0 - sum(fractions.values())
     if rest_share < -_FRACTION_SUM_TOLERANCE or (
         not rest and abs(rest_share) > _FRACTION_SUM_TOLERANCE
@@ -245,8 +256,8 @@ def apply_mass_model(
     new_masses = {name: share * total for name, share in fractions.items()}
     for name in rest:
         new_masses[name] = total * max(rest_share, 0.0) * urdf_masses[name] / rest_urdf_mass
-    for name in moving_links:
-        _scale_inertial(links[name], new_masses[name], urdf_file)
+    for name, new_mass in new_masses.items():
+        _scale_inertial(links[name], new_mass, urdf_file)
 
 
 def _inertia_problem(inertia_kg_m2: FloatArray) -> str | None:
