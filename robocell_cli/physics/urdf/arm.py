@@ -12,6 +12,8 @@ Conventions
   continuous joints, m for prismatic ones (the ``_rad`` names then mean m).
 * Joints of the URDF that are not actuated are locked at 0.
 * The TCP is a URDF frame plus an offset in that frame; a payload hangs at the TCP.
+* Collision meshes are replaced by their convex hulls (``collision="hulls"``, computed once
+  with qhull through coal) unless the exact meshes are asked for.
 
 Before Pinocchio sees the file, every ``<collision>`` mesh is resolved here
 (``package://name/...`` through the ``packages`` mapping, relative paths against the URDF's
@@ -451,6 +453,28 @@ def _build(pin: Any, xml: str, urdf_file: Path, *, geometry: bool) -> tuple[Any,
     return model, geometry_model
 
 
+def _read_only(values: FloatArray) -> FloatArray:
+    out = np.array(values, dtype=float)
+    out.setflags(write=False)
+    return out
+
+
+def convex_hull(geometry: Any) -> Any:
+    """The convex hull (a coal ``Convex``) of a mesh (BVH model); other geometries as given.
+
+    The hull is computed once (qhull) and kept on the mesh object (``geometry.convex``).
+    """
+    _, coal = require()
+    if not isinstance(geometry, coal.BVHModelBase):
+        return geometry
+    if geometry.convex is None:
+        try:
+            geometry.buildConvexHull(False, "Qt")
+        except Exception:  # coal built without qhull: the vertices as a convex set
+            geometry.buildConvexRepresentation(False)
+    return geometry.convex
+
+
 def _select_joints(
     model: Any, joints: Sequence[str] | None, urdf_joints: Mapping[str, _UrdfJoint], urdf: Path
 ) -> list[int]:
@@ -557,7 +581,7 @@ def load_arm(
     UrdfUnavailable
         Pinocchio or coal is not installed.
     """
-    pin, coal = require()
+    pin, _ = require()
     urdf_file = Path(urdf_file)
     packages = dict(packages or {})
     mass_model = mass or MassModel()
@@ -631,6 +655,11 @@ def load_arm(
 
     limits = np.array([_limits(urdf_joints[name], urdf_file) for name in actuated_names])
     limits = limits.reshape(len(actuated_names), 4)
+    position_limits, velocity_limits, effort_limits = (
+        _read_only(limits[:, :2]),
+        _read_only(limits[:, 2]),
+        _read_only(limits[:, 3]),
+    )
     link_masses = {}
     moving_inertials: dict[str, LinkInertial | None] = {}
     for name, link in links.items():
@@ -643,14 +672,7 @@ def load_arm(
     objects = list(geometry_model.geometryObjects)
     mesh_geometries = tuple(obj.geometry for obj in objects)
     if collision == "hulls":
-        hulls = []
-        for geometry in mesh_geometries:
-            if isinstance(geometry, coal.BVHModelBase):
-                geometry.buildConvexRepresentation(False)
-                hulls.append(geometry.convex)
-            else:
-                hulls.append(geometry)
-        collision_geometries = tuple(hulls)
+        collision_geometries = tuple(convex_hull(geometry) for geometry in mesh_geometries)
     elif collision == "meshes":
         collision_geometries = mesh_geometries
     else:
@@ -662,9 +684,9 @@ def load_arm(
         name=str(root.get("name", urdf_file.stem)),
         urdf_file=urdf_file,
         joint_names=tuple(actuated_names),
-        position_limits_rad=limits[:, :2].copy(),
-        velocity_limits_rad_s=limits[:, 2].copy(),
-        effort_limits_nm=limits[:, 3].copy(),
+        position_limits_rad=position_limits,
+        velocity_limits_rad_s=velocity_limits,
+        effort_limits_nm=effort_limits,
         link_masses_kg=link_masses,
         moving_mass_kg=float(sum(model.inertias[j].mass for j in range(1, model.njoints))),
         mass_source=mass_model.source,

@@ -33,7 +33,7 @@ from numpy.typing import ArrayLike, NDArray
 from robocell_cli.physics.collision import PlacedRobot, robot_capsules
 from robocell_cli.physics.kinematics import BasePose
 from robocell_cli.physics.urdf import UrdfError, require
-from robocell_cli.physics.urdf.arm import UrdfArm
+from robocell_cli.physics.urdf.arm import UrdfArm, convex_hull
 from robocell_cli.physics.urdf.export import rpy_to_matrix
 
 FloatArray = NDArray[np.float64]
@@ -106,10 +106,9 @@ def load_obstacle_geometry(obstacle: Obstacle) -> Any:
         raise UrdfError(f"obstacle {obstacle.name!r}: mesh file {path} not found")
     try:
         mesh = coal.MeshLoader().load(str(path), np.ones(3))
-        mesh.buildConvexRepresentation(False)
+        return convex_hull(mesh)
     except Exception as exc:  # coal raises RuntimeError/ValueError from assimp
         raise UrdfError(f"obstacle {obstacle.name!r}: cannot read mesh {path}: {exc}") from None
-    return mesh.convex
 
 
 # ---------------------------------------------------------------------------------------
@@ -154,16 +153,7 @@ def base_transform(base: BasePose) -> FloatArray:
 
 
 def _hulls(geometries: Sequence[Any]) -> tuple[Any, ...]:
-    _, coal = require()
-    hulls = []
-    for geometry in geometries:
-        if isinstance(geometry, coal.BVHModelBase):
-            if geometry.convex is None:
-                geometry.buildConvexRepresentation(False)
-            hulls.append(geometry.convex)
-        else:
-            hulls.append(geometry)
-    return tuple(hulls)
+    return tuple(convex_hull(geometry) for geometry in geometries)
 
 
 @dataclass(frozen=True, eq=False)

@@ -7,13 +7,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-pinocchio = pytest.importorskip("pinocchio", reason="needs the optional extra robocell[urdf]")
-
-from robocell_cli.physics.collision import PlacedRobot, robot_distances  # noqa: E402
-from robocell_cli.physics.kinematics import BasePose  # noqa: E402
-from robocell_cli.physics.urdf import UrdfError  # noqa: E402
-from robocell_cli.physics.urdf.arm import UrdfArm  # noqa: E402
-from robocell_cli.physics.urdf.collision import (  # noqa: E402
+from robocell_cli.physics.collision import PlacedRobot, robot_distances
+from robocell_cli.physics.kinematics import BasePose
+from robocell_cli.physics.urdf import UrdfError
+from robocell_cli.physics.urdf.arm import UrdfArm, load_arm
+from robocell_cli.physics.urdf.collision import (
     CapsuleBody,
     Obstacle,
     UrdfBody,
@@ -22,8 +20,11 @@ from robocell_cli.physics.urdf.collision import (  # noqa: E402
     pair_distances,
     self_distances,
 )
-from robocell_cli.physics.urdf.export import box_stl_bytes  # noqa: E402
-from tests.physics.urdf.conftest import Export  # noqa: E402
+from robocell_cli.physics.urdf.export import box_stl_bytes
+from tests.physics.urdf.conftest import Export
+from tests.physics.urdf.helpers import SevenAxisOptions, seven_axis_urdf
+
+pinocchio = pytest.importorskip("pinocchio", reason="needs the optional extra robocell[urdf]")
 
 FORWARD = np.radians([0.0, -40.0, 20.0, 0.0, 30.0, 0.0])  # reaching forward, TCP at x 2.8 m
 HOME = np.radians([0.0, -90.0, 90.0, 0.0, 0.0, 0.0])
@@ -164,3 +165,37 @@ def test_geometry_placements_follow_the_links(kr210_arm: UrdfArm) -> None:
     assert placements.shape == (2, len(kr210_arm.geometry_names), 4, 4)
     np.testing.assert_allclose(placements[:, 0], np.broadcast_to(np.eye(4), (2, 4, 4)))
     np.testing.assert_allclose(placements[..., 3, :], np.broadcast_to([0, 0, 0, 1.0], (2, 7, 4)))
+
+
+def _u_shaped_stl(path: Path) -> None:
+    """A U of three boxes in the x-y plane, open towards +y: its hull covers the gap."""
+    boxes = [
+        ((-0.25, -0.05, -0.05), (0.25, 0.0, 0.05)),
+        ((-0.25, 0.0, -0.05), (-0.2, 0.4, 0.05)),
+        ((0.2, 0.0, -0.05), (0.25, 0.4, 0.05)),
+    ]
+    chunks = [box_stl_bytes(np.array(lo), np.array(hi)) for lo, hi in boxes]
+    path.write_bytes(
+        chunks[0][:80]
+        + (12 * len(chunks)).to_bytes(4, "little")
+        + b"".join(chunk[84:] for chunk in chunks)
+    )
+
+
+def test_hull_contact_confirmed_or_dropped_by_the_exact_mesh(tmp_path: Path) -> None:
+    (tmp_path / "meshes").mkdir()
+    _u_shaped_stl(tmp_path / "meshes" / "link.stl")
+    urdf = seven_axis_urdf(tmp_path, SevenAxisOptions(mesh_link="link2"))
+    hulls, meshes = load_arm(urdf), load_arm(urdf, collision="meshes")
+    # link2's mesh centre sits at (0.35, 0, 0.3) at q = 0: a small box in the U's gap
+    in_gap = Obstacle("in gap", "box", size_m=(0.1, 0.1, 0.1), pose=(0.35, 0.25, 0.3, 0, 0, 0))
+    on_arm = Obstacle("on arm", "box", size_m=(0.1, 0.1, 0.1), pose=(0.15, 0.25, 0.3, 0, 0, 0))
+    q = np.zeros((1, 7))
+    assert obstacle_distances(UrdfBody(hulls), q, [in_gap])[0][0] < 0.0
+    assert obstacle_distances(UrdfBody(meshes), q, [in_gap])[0][0] == np.inf
+    confirmed, which = obstacle_distances(UrdfBody(hulls), q, [in_gap], confirm_with_meshes=True)
+    assert confirmed[0] == np.inf and which[0] == -1
+    # a real contact of the meshes stays, with the hulls' (negative) depth
+    for arm in (hulls, meshes):
+        depth = obstacle_distances(UrdfBody(arm), q, [on_arm], confirm_with_meshes=True)[0][0]
+        assert depth < 0.0

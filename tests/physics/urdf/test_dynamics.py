@@ -8,18 +8,18 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-pinocchio = pytest.importorskip("pinocchio", reason="needs the optional extra robocell[urdf]")
-
-from robocell_cli.physics.dynamics import inverse_dynamics  # noqa: E402
-from robocell_cli.physics.kinematics import tcp_positions  # noqa: E402
-from robocell_cli.physics.model import STANDARD_GRAVITY_M_S2  # noqa: E402
-from robocell_cli.physics.urdf.arm import UrdfArm, load_arm  # noqa: E402
-from tests.physics.urdf.conftest import Export  # noqa: E402
-from tests.physics.urdf.helpers import (  # noqa: E402
+from robocell_cli.physics.dynamics import inverse_dynamics
+from robocell_cli.physics.kinematics import tcp_positions
+from robocell_cli.physics.model import STANDARD_GRAVITY_M_S2
+from robocell_cli.physics.urdf.arm import UrdfArm, load_arm
+from tests.physics.urdf.conftest import Export
+from tests.physics.urdf.helpers import (
     SEVEN_LINKS,
     seven_axis_urdf,
     stretched_gravity_torque_nm,
 )
+
+pinocchio = pytest.importorskip("pinocchio", reason="needs the optional extra robocell[urdf]")
 
 N_SAMPLES = 50
 RELATIVE_TOLERANCE = 1e-9

@@ -9,13 +9,13 @@ from pathlib import Path
 
 import pytest
 
-pinocchio = pytest.importorskip("pinocchio", reason="needs the optional extra robocell[urdf]")
+from robocell_cli.physics.urdf import UrdfError, UrdfUnavailable, require
+from robocell_cli.physics.urdf.arm import load_arm, resolve_mesh_uri
+from robocell_cli.physics.urdf.export import write_urdf
+from tests.physics.urdf.conftest import PACKAGE, Export
+from tests.physics.urdf.helpers import SevenAxisOptions, seven_axis_urdf
 
-from robocell_cli.physics.urdf import UrdfError, UrdfUnavailable, require  # noqa: E402
-from robocell_cli.physics.urdf.arm import load_arm, resolve_mesh_uri  # noqa: E402
-from robocell_cli.physics.urdf.export import write_urdf  # noqa: E402
-from tests.physics.urdf.conftest import PACKAGE, Export  # noqa: E402
-from tests.physics.urdf.helpers import SevenAxisOptions, seven_axis_urdf  # noqa: E402
+pinocchio = pytest.importorskip("pinocchio", reason="needs the optional extra robocell[urdf]")
 
 
 def _fresh_export(kr210_export: Export, directory: Path) -> tuple[Path, dict[str, Path]]:

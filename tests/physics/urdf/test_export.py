@@ -10,17 +10,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from robocell_cli.physics.kinematics import BasePose
+from robocell_cli.physics.urdf.collision import UrdfBody, pair_distances
+from robocell_cli.physics.urdf.export import box_stl_bytes, matrix_to_rpy, rpy_to_matrix
+from tests.physics.urdf.conftest import PACKAGE, Export
+
 pinocchio = pytest.importorskip("pinocchio", reason="needs the optional extra robocell[urdf]")
 coal = pytest.importorskip("coal", reason="needs the optional extra robocell[urdf]")
-
-from robocell_cli.physics.kinematics import BasePose  # noqa: E402
-from robocell_cli.physics.urdf.collision import UrdfBody, pair_distances  # noqa: E402
-from robocell_cli.physics.urdf.export import (  # noqa: E402
-    box_stl_bytes,
-    matrix_to_rpy,
-    rpy_to_matrix,
-)
-from tests.physics.urdf.conftest import PACKAGE, Export  # noqa: E402
 
 
 def test_layout_and_mesh_references(kr210_export: Export) -> None:

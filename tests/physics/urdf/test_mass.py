@@ -7,13 +7,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-pinocchio = pytest.importorskip("pinocchio", reason="needs the optional extra robocell[urdf]")
+from robocell_cli.physics.urdf import UrdfError
+from robocell_cli.physics.urdf.arm import UrdfArm, load_arm
+from robocell_cli.physics.urdf.mass import MassModel, plausibility_warnings
+from tests.physics.urdf.conftest import Export
+from tests.physics.urdf.helpers import SevenAxisOptions, seven_axis_urdf
 
-from robocell_cli.physics.urdf import UrdfError  # noqa: E402
-from robocell_cli.physics.urdf.arm import UrdfArm, load_arm  # noqa: E402
-from robocell_cli.physics.urdf.mass import MassModel, plausibility_warnings  # noqa: E402
-from tests.physics.urdf.conftest import Export  # noqa: E402
-from tests.physics.urdf.helpers import SevenAxisOptions, seven_axis_urdf  # noqa: E402
+pinocchio = pytest.importorskip("pinocchio", reason="needs the optional extra robocell[urdf]")
 
 DATA_SHEET_MOVING_KG = 1003.0
 
