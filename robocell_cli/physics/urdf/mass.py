@@ -18,15 +18,12 @@ import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Literal
+from typing import Literal, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
 
 from robocell_cli.physics.urdf import UrdfError
-
-if TYPE_CHECKING:
-    from robocell_cli.physics.urdf.arm import UrdfArm
 
 FloatArray = NDArray[np.float64]
 
@@ -260,6 +257,37 @@ def apply_mass_model(
         _scale_inertial(links[name], new_mass, urdf_file)
 
 
+class ArmMasses(Protocol):
+    """What :func:`plausibility_warnings` reads of an arm (a
+    :class:`~robocell_cli.physics.urdf.arm.UrdfArm`; a protocol so this module need not
+    import the arm's)."""
+
+    @property
+    def urdf_file(self) -> Path:
+        """The URDF file."""
+        ...
+
+    @property
+    def mass_source(self) -> str:
+        """Where the masses come from."""
+        ...
+
+    @property
+    def moving_mass_kg(self) -> float:
+        """Mass the joints move, kg."""
+        ...
+
+    @property
+    def moving_link_inertials(self) -> Mapping[str, LinkInertial | None]:
+        """Inertial of each moving link (None: none)."""
+        ...
+
+    @property
+    def links_with_geometry(self) -> frozenset[str]:
+        """Links with a visual or collision element."""
+        ...
+
+
 def _inertia_problem(inertia_kg_m2: FloatArray) -> str | None:
     """What is wrong with an inertia tensor physically (None: nothing)."""
     tensor = 0.5 * (inertia_kg_m2 + inertia_kg_m2.T)
@@ -280,7 +308,7 @@ def _moments(moments: FloatArray) -> str:
     return ", ".join(f"{m:.4g}" for m in moments)
 
 
-def plausibility_warnings(arm: UrdfArm, *, rated_payload_kg: float | None = None) -> list[str]:
+def plausibility_warnings(arm: ArmMasses, *, rated_payload_kg: float | None = None) -> list[str]:
     """Warnings about placeholder or implausible masses of a loaded arm, each with numbers.
 
     Checked: a moving link with geometry but no inertial or zero mass (links without
