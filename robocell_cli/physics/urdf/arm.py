@@ -38,6 +38,7 @@ from urllib.parse import unquote
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from robocell_cli.physics.kinematics import axis_rotations
 from robocell_cli.physics.model import STANDARD_GRAVITY_M_S2
 from robocell_cli.physics.urdf import UrdfError, require
 from robocell_cli.physics.urdf.mass import LinkInertial, MassModel, apply_mass_model, read_inertial
@@ -59,6 +60,17 @@ class _UrdfJoint:
     parent: str
     child: str
     element: ET.Element
+
+
+@dataclass(frozen=True)
+class _ChainJoint:
+    """One joint of the reduced model for the NumPy forward kinematics."""
+
+    parent: int  # parent joint id (0: the root frame)
+    placement: FloatArray  # 4x4 joint frame at q = 0 in the parent joint's frame
+    axis: FloatArray  # unit axis in the joint frame
+    revolute: bool  # else prismatic
+    column: int  # index of its value in controller order
 
 
 def _parse(urdf_file: Path) -> ET.Element:
@@ -241,6 +253,9 @@ class UrdfArm:
     _q_index: tuple[int, ...] = field(repr=False)  # first configuration index per joint
     _q_size: tuple[int, ...] = field(repr=False)  # 1, or 2 for a continuous joint (cos, sin)
     _v_index: tuple[int, ...] = field(repr=False)
+    _chain: tuple[_ChainJoint, ...] | None = field(repr=False)  # None: Pinocchio's kinematics
+    _geometry_local: FloatArray = field(repr=False)  # (G, 4, 4) in their parent joint frames
+    _geometry_joints: tuple[int, ...] = field(repr=False)
     _tcp_joint: int = field(repr=False)
     _tcp_placement: Any = field(repr=False)  # pinocchio.SE3 of the TCP in its joint's frame
     _payload_models: dict[tuple[float, ...], tuple[Any, Any]] = field(
@@ -378,31 +393,50 @@ class UrdfArm:
         )
 
     # -- kinematics -----------------------------------------------------------------------
+    def joint_transforms(self, q_rad: ArrayLike) -> FloatArray:
+        """``(N, J, 4, 4)`` placements of the model's joint frames in the robot frame.
+
+        Index 0 is the root frame; ``J - 1`` is the number of actuated joints (Pinocchio's
+        joint order).  Computed with NumPy for all samples at once (revolute and prismatic
+        joints; Pinocchio's kinematics per sample otherwise).
+        """
+        q = self._poses(q_rad)
+        if self._chain is None:
+            return self._pinocchio_joint_transforms(q)
+        n_samples = q.shape[0]
+        frames = np.empty((n_samples, len(self._chain) + 1, 4, 4))
+        frames[:, 0] = np.eye(4)
+        for j, joint in enumerate(self._chain, start=1):
+            motion = np.zeros((n_samples, 4, 4))
+            motion[:, 3, 3] = 1.0
+            if joint.revolute:
+                motion[:, :3, :3] = axis_rotations(joint.axis, q[:, joint.column])
+            else:
+                motion[:, :3, :3] = np.eye(3)
+                motion[:, :3, 3] = joint.axis * q[:, joint.column, None]
+            frames[:, j] = frames[:, joint.parent] @ joint.placement @ motion
+        return frames
+
+    def _pinocchio_joint_transforms(self, q: FloatArray) -> FloatArray:
+        pin, _ = require()
+        config = self._configurations(q)
+        frames = np.empty((q.shape[0], self._model.njoints, 4, 4))
+        for k in range(q.shape[0]):
+            pin.forwardKinematics(self._model, self._data, config[k])
+            for j in range(self._model.njoints):
+                frames[k, j] = self._data.oMi[j].homogeneous
+        return frames
+
     def tcp_positions(self, q_rad: ArrayLike) -> FloatArray:
         """``(N, 3)`` TCP positions in the robot (URDF root) frame, m."""
-        pin, _ = require()
-        config = self._configurations(self._poses(q_rad))
+        frames = self.joint_transforms(q_rad)[:, self._tcp_joint]
         offset = np.asarray(self._tcp_placement.translation, dtype=float)
-        out = np.empty((config.shape[0], 3))
-        for k in range(config.shape[0]):
-            pin.forwardKinematics(self._model, self._data, config[k])
-            placement = self._data.oMi[self._tcp_joint]
-            out[k] = placement.rotation @ offset + placement.translation
-        return out
+        return np.asarray(frames[:, :3, :3] @ offset + frames[:, :3, 3])
 
     def geometry_placements(self, q_rad: ArrayLike) -> FloatArray:
         """``(N, G, 4, 4)`` transforms of the collision geometries in the robot frame."""
-        pin, _ = require()
-        config = self._configurations(self._poses(q_rad))
-        count = len(self.geometry_names)
-        out = np.empty((config.shape[0], count, 4, 4))
-        for k in range(config.shape[0]):
-            pin.updateGeometryPlacements(
-                self._model, self._data, self._geometry_model, self._geometry_data, config[k]
-            )
-            for g in range(count):
-                out[k, g] = self._geometry_data.oMg[g].homogeneous
-        return out
+        frames = self.joint_transforms(q_rad)[:, list(self._geometry_joints)]
+        return np.asarray(frames @ self._geometry_local)
 
 
 # ---------------------------------------------------------------------------------------
@@ -451,6 +485,36 @@ def _build(pin: Any, xml: str, urdf_file: Path, *, geometry: bool) -> tuple[Any,
         reason = f" ({'; '.join(details)})" if details else ""
         raise UrdfError(f"{urdf_file}: Pinocchio could not read the URDF: {failure}{reason}")
     return model, geometry_model
+
+
+def _numpy_chain(
+    pin: Any, model: Any, actuated_names: Sequence[str]
+) -> tuple[_ChainJoint, ...] | None:
+    """The reduced model's joints for :meth:`UrdfArm.joint_transforms` (None: a joint that is
+    neither a revolute nor a prismatic joint about a fixed axis, e.g. a helical one)."""
+    data = model.createData()
+    pin.forwardKinematics(model, data, pin.neutral(model))
+    chain = []
+    for j in range(1, model.njoints):
+        if model.joints[j].nv != 1:
+            return None
+        # the motion subspace, (linear, angular); constant for revolute and prismatic joints
+        subspace = np.asarray(data.joints[j].S, dtype=float).reshape(6)
+        linear, angular = subspace[:3], subspace[3:]
+        revolute = bool(np.allclose(linear, 0.0, atol=1e-12))
+        if not revolute and not np.allclose(angular, 0.0, atol=1e-12):
+            return None
+        axis = angular if revolute else linear
+        chain.append(
+            _ChainJoint(
+                parent=int(model.parents[j]),
+                placement=_read_only(model.jointPlacements[j].homogeneous),
+                axis=_read_only(axis / np.linalg.norm(axis)),
+                revolute=revolute,
+                column=list(actuated_names).index(str(model.names[j])),
+            )
+        )
+    return tuple(chain)
 
 
 def _read_only(values: FloatArray) -> FloatArray:
@@ -641,6 +705,8 @@ def load_arm(
     q_size = tuple(int(model.joints[j].nq) for j in joint_ids)
     v_index = tuple(int(model.joints[j].idx_v) for j in joint_ids)
 
+    chain = _numpy_chain(pin, model, actuated_names)
+
     frame_names = [str(frame.name) for frame in model.frames]
     if tcp_frame is None:
         bodies = [f for f in model.frames if f.type == pin.FrameType.BODY]
@@ -707,6 +773,11 @@ def load_arm(
         _q_index=q_index,
         _q_size=q_size,
         _v_index=v_index,
+        _chain=chain,
+        _geometry_local=_read_only(
+            np.array([obj.placement.homogeneous for obj in objects], dtype=float).reshape(-1, 4, 4)
+        ),
+        _geometry_joints=tuple(int(obj.parentJoint) for obj in objects),
         _tcp_joint=int(frame.parentJoint),
         _tcp_placement=tcp_placement,
     )

@@ -189,3 +189,28 @@ def test_locked_joints_and_controller_order(tmp_path: Path) -> None:
 def test_pose_shape_is_checked(kr210_arm: UrdfArm) -> None:
     with pytest.raises(ValueError, match=r"shape \(N, 6\)"):
         kr210_arm.tcp_positions(np.zeros((3, 7)))
+
+
+@pytest.mark.parametrize("which", ["plain", "rotated", "seven"])
+def test_numpy_kinematics_equal_pinocchio(
+    which: str, kr210_export: Export, kr210_rotated_export: Export, tmp_path: Path
+) -> None:
+    if which == "seven":
+        arm = load_arm(_seven(tmp_path))  # with a continuous joint
+    else:
+        arm = (kr210_export if which == "plain" else kr210_rotated_export).load()
+    assert arm._chain is not None  # the vectorised path is taken
+    q = np.random.default_rng(6).uniform(-4.0, 4.0, size=(25, arm.n_joints))
+    np.testing.assert_allclose(
+        arm.joint_transforms(q), arm._pinocchio_joint_transforms(q), rtol=0.0, atol=1e-12
+    )
+    # geometry placements against Pinocchio's own geometry update
+    config = arm._configurations(q)
+    expected = np.empty((q.shape[0], len(arm.geometry_names), 4, 4))
+    for k in range(q.shape[0]):
+        pinocchio.updateGeometryPlacements(
+            arm._model, arm._data, arm._geometry_model, arm._geometry_data, config[k]
+        )
+        for g in range(len(arm.geometry_names)):
+            expected[k, g] = arm._geometry_data.oMg[g].homogeneous
+    np.testing.assert_allclose(arm.geometry_placements(q), expected, rtol=0.0, atol=1e-12)
