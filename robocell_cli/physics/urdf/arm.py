@@ -645,6 +645,8 @@ def load_arm(
     UrdfUnavailable
         Pinocchio or coal is not installed.
     """
+    if collision not in ("hulls", "meshes"):
+        raise ValueError(f"collision must be 'hulls' or 'meshes', got {collision!r}")
     pin, _ = require()
     urdf_file = Path(urdf_file)
     packages = dict(packages or {})
@@ -737,12 +739,11 @@ def load_arm(
 
     objects = list(geometry_model.geometryObjects)
     mesh_geometries = tuple(obj.geometry for obj in objects)
-    if collision == "hulls":
-        collision_geometries = tuple(convex_hull(geometry) for geometry in mesh_geometries)
-    elif collision == "meshes":
-        collision_geometries = mesh_geometries
-    else:
-        raise ValueError(f"collision must be 'hulls' or 'meshes', got {collision!r}")
+    collision_geometries = (
+        tuple(convex_hull(geometry) for geometry in mesh_geometries)
+        if collision == "hulls"
+        else mesh_geometries
+    )
     for geometry in collision_geometries:
         geometry.computeLocalAABB()
 

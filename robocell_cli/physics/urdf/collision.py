@@ -23,7 +23,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from functools import cached_property
+from functools import cached_property, lru_cache
 from pathlib import Path
 from typing import Any, Literal, Protocol
 
@@ -308,10 +308,16 @@ def _side(body: CollisionBody, q_rad: ArrayLike) -> _Side:
     )
 
 
+@lru_cache(maxsize=256)
+def _obstacle_geometry(obstacle: Obstacle) -> Any:
+    # loaded (and its hull computed) once per obstacle, not once per check
+    geometry = load_obstacle_geometry(obstacle)
+    geometry.computeLocalAABB()
+    return geometry
+
+
 def _obstacle_side(obstacles: Sequence[Obstacle], n_samples: int) -> _Side:
-    geometries = tuple(load_obstacle_geometry(ob) for ob in obstacles)
-    for geometry in geometries:
-        geometry.computeLocalAABB()
+    geometries = tuple(_obstacle_geometry(ob) for ob in obstacles)
     transforms = np.array([ob.transform for ob in obstacles], dtype=float).reshape(-1, 4, 4)
     placements = np.broadcast_to(transforms, (n_samples, *transforms.shape))
     return _Side(geometries, geometries, geometries, placements)
@@ -436,6 +442,18 @@ def obstacle_distances(
     confirm_with_meshes: bool = False,
 ) -> tuple[FloatArray, NDArray[np.int_]]:
     """Smallest distance from a body to any obstacle, where below the clearance.
+
+    Parameters
+    ----------
+    body
+        The placed robot.
+    q_rad
+        ``(N, n)`` joint poses.
+    obstacles
+        The obstacles; each one's geometry is loaded once and cached (by the obstacle's
+        value, so a mesh file changed on disk is not reread).
+    clearance_m, confirm_with_meshes
+        As in :func:`pair_distances`.
 
     Returns
     -------

@@ -122,3 +122,8 @@ def test_importing_the_package_does_not_import_pinocchio() -> None:
         [sys.executable, "-c", code], cwd=root, capture_output=True, text=True, check=True
     )
     assert out.stdout.split() == ["False", "False"]
+
+
+def test_collision_option_is_checked(kr210_export: Export) -> None:
+    with pytest.raises(ValueError, match="collision must be 'hulls' or 'meshes'"):
+        kr210_export.load(collision="spheres")
