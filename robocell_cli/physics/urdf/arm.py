@@ -47,6 +47,9 @@ FloatArray = NDArray[np.float64]
 
 _ACTUATED_TYPES = ("revolute", "continuous", "prismatic")
 
+#: From this many samples on, the NumPy forward kinematics beat Pinocchio's per sample.
+_NUMPY_KINEMATICS_MIN_SAMPLES = 16
+
 
 # ---------------------------------------------------------------------------------------
 # reading the XML
@@ -398,10 +401,11 @@ class UrdfArm:
 
         Index 0 is the root frame; ``J - 1`` is the number of actuated joints (Pinocchio's
         joint order).  Computed with NumPy for all samples at once (revolute and prismatic
-        joints; Pinocchio's kinematics per sample otherwise).
+        joints; Pinocchio's kinematics per sample otherwise, and for a few samples, where
+        NumPy's per-call overhead dominates).
         """
         q = self._poses(q_rad)
-        if self._chain is None:
+        if self._chain is None or q.shape[0] < _NUMPY_KINEMATICS_MIN_SAMPLES:
             return self._pinocchio_joint_transforms(q)
         n_samples = q.shape[0]
         frames = np.empty((n_samples, len(self._chain) + 1, 4, 4))
