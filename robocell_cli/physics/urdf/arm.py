@@ -12,6 +12,8 @@ Conventions
   continuous joints, m for prismatic ones (the ``_rad`` names then mean m).
 * Joints of the URDF that are not actuated are locked at 0.
 * The TCP is a URDF frame plus an offset in that frame; a payload hangs at the TCP.
+* Collision meshes are replaced by their convex hulls (``collision="hulls"``, computed once
+  with qhull through coal) unless the exact meshes are asked for.
 
 Before Pinocchio sees the file, every ``<collision>`` mesh is resolved here
 (``package://name/...`` through the ``packages`` mapping, relative paths against the URDF's
@@ -22,8 +24,12 @@ the resolved path rather than as a parser message.
 from __future__ import annotations
 
 import math
+import os
+import sys
+import tempfile
 import xml.etree.ElementTree as ET
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
@@ -32,6 +38,7 @@ from urllib.parse import unquote
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from robocell_cli.physics.kinematics import axis_rotations
 from robocell_cli.physics.model import STANDARD_GRAVITY_M_S2
 from robocell_cli.physics.urdf import UrdfError, require
 from robocell_cli.physics.urdf.mass import LinkInertial, MassModel, apply_mass_model, read_inertial
@@ -39,6 +46,9 @@ from robocell_cli.physics.urdf.mass import LinkInertial, MassModel, apply_mass_m
 FloatArray = NDArray[np.float64]
 
 _ACTUATED_TYPES = ("revolute", "continuous", "prismatic")
+
+#: From this many samples on, the NumPy forward kinematics beat Pinocchio's per sample.
+_NUMPY_KINEMATICS_MIN_SAMPLES = 16
 
 
 # ---------------------------------------------------------------------------------------
@@ -53,6 +63,17 @@ class _UrdfJoint:
     parent: str
     child: str
     element: ET.Element
+
+
+@dataclass(frozen=True)
+class _ChainJoint:
+    """One joint of the reduced model for the NumPy forward kinematics."""
+
+    parent: int  # parent joint id (0: the root frame)
+    placement: FloatArray  # 4x4 joint frame at q = 0 in the parent joint's frame
+    axis: FloatArray  # unit axis in the joint frame
+    revolute: bool  # else prismatic
+    column: int  # index of its value in controller order
 
 
 def _parse(urdf_file: Path) -> ET.Element:
@@ -235,6 +256,9 @@ class UrdfArm:
     _q_index: tuple[int, ...] = field(repr=False)  # first configuration index per joint
     _q_size: tuple[int, ...] = field(repr=False)  # 1, or 2 for a continuous joint (cos, sin)
     _v_index: tuple[int, ...] = field(repr=False)
+    _chain: tuple[_ChainJoint, ...] | None = field(repr=False)  # None: Pinocchio's kinematics
+    _geometry_local: FloatArray = field(repr=False)  # (G, 4, 4) in their parent joint frames
+    _geometry_joints: tuple[int, ...] = field(repr=False)
     _tcp_joint: int = field(repr=False)
     _tcp_placement: Any = field(repr=False)  # pinocchio.SE3 of the TCP in its joint's frame
     _payload_models: dict[tuple[float, ...], tuple[Any, Any]] = field(
@@ -372,36 +396,151 @@ class UrdfArm:
         )
 
     # -- kinematics -----------------------------------------------------------------------
+    def joint_transforms(self, q_rad: ArrayLike) -> FloatArray:
+        """``(N, J, 4, 4)`` placements of the model's joint frames in the robot frame.
+
+        Index 0 is the root frame; ``J - 1`` is the number of actuated joints (Pinocchio's
+        joint order).  Computed with NumPy for all samples at once (revolute and prismatic
+        joints; Pinocchio's kinematics per sample otherwise, and for a few samples, where
+        NumPy's per-call overhead dominates).
+        """
+        q = self._poses(q_rad)
+        if self._chain is None or q.shape[0] < _NUMPY_KINEMATICS_MIN_SAMPLES:
+            return self._pinocchio_joint_transforms(q)
+        n_samples = q.shape[0]
+        frames = np.empty((n_samples, len(self._chain) + 1, 4, 4))
+        frames[:, 0] = np.eye(4)
+        for j, joint in enumerate(self._chain, start=1):
+            motion = np.zeros((n_samples, 4, 4))
+            motion[:, 3, 3] = 1.0
+            if joint.revolute:
+                motion[:, :3, :3] = axis_rotations(joint.axis, q[:, joint.column])
+            else:
+                motion[:, :3, :3] = np.eye(3)
+                motion[:, :3, 3] = joint.axis * q[:, joint.column, None]
+            frames[:, j] = frames[:, joint.parent] @ joint.placement @ motion
+        return frames
+
+    def _pinocchio_joint_transforms(self, q: FloatArray) -> FloatArray:
+        pin, _ = require()
+        config = self._configurations(q)
+        frames = np.empty((q.shape[0], self._model.njoints, 4, 4))
+        for k in range(q.shape[0]):
+            pin.forwardKinematics(self._model, self._data, config[k])
+            for j in range(self._model.njoints):
+                frames[k, j] = self._data.oMi[j].homogeneous
+        return frames
+
     def tcp_positions(self, q_rad: ArrayLike) -> FloatArray:
         """``(N, 3)`` TCP positions in the robot (URDF root) frame, m."""
-        pin, _ = require()
-        config = self._configurations(self._poses(q_rad))
+        frames = self.joint_transforms(q_rad)[:, self._tcp_joint]
         offset = np.asarray(self._tcp_placement.translation, dtype=float)
-        out = np.empty((config.shape[0], 3))
-        for k in range(config.shape[0]):
-            pin.forwardKinematics(self._model, self._data, config[k])
-            placement = self._data.oMi[self._tcp_joint]
-            out[k] = placement.rotation @ offset + placement.translation
-        return out
+        return np.asarray(frames[:, :3, :3] @ offset + frames[:, :3, 3])
 
     def geometry_placements(self, q_rad: ArrayLike) -> FloatArray:
         """``(N, G, 4, 4)`` transforms of the collision geometries in the robot frame."""
-        pin, _ = require()
-        config = self._configurations(self._poses(q_rad))
-        count = len(self.geometry_names)
-        out = np.empty((config.shape[0], count, 4, 4))
-        for k in range(config.shape[0]):
-            pin.updateGeometryPlacements(
-                self._model, self._data, self._geometry_model, self._geometry_data, config[k]
-            )
-            for g in range(count):
-                out[k, g] = self._geometry_data.oMg[g].homogeneous
-        return out
+        frames = self.joint_transforms(q_rad)[:, list(self._geometry_joints)]
+        return np.asarray(frames @ self._geometry_local)
 
 
 # ---------------------------------------------------------------------------------------
 # loading
 # ---------------------------------------------------------------------------------------
+
+
+@contextmanager
+def _native_stderr_captured() -> Iterator[list[str]]:
+    """Collect what native code (urdfdom, assimp) writes to file descriptor 2 meanwhile.
+
+    The list is filled when the block ends.  urdfdom reports the reason a URDF does not
+    parse only there; Pinocchio's exception just says the model is invalid.
+    """
+    captured: list[str] = []
+    sys.stderr.flush()
+    saved = os.dup(2)
+    with tempfile.TemporaryFile() as sink:
+        os.dup2(sink.fileno(), 2)
+        try:
+            yield captured
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            sink.seek(0)
+            captured.append(sink.read().decode("utf-8", errors="replace"))
+
+
+def _build(pin: Any, xml: str, urdf_file: Path, *, geometry: bool) -> tuple[Any, Any]:
+    """Pinocchio model (and collision geometry model) of a URDF text, or a UrdfError."""
+    failure: Exception | None = None
+    model = geometry_model = None
+    with _native_stderr_captured() as native_log:
+        try:
+            model = pin.buildModelFromXML(xml)
+            if geometry:
+                geometry_model = pin.buildGeomFromUrdfString(model, xml, pin.GeometryType.COLLISION)
+        except Exception as exc:  # Pinocchio raises ValueError or RuntimeError
+            failure = exc
+    if failure is not None:
+        details = [
+            line.strip().removeprefix("Error:").strip()
+            for line in "".join(native_log).splitlines()
+            if line.strip() and not line.strip().startswith("at line")
+        ]
+        reason = f" ({'; '.join(details)})" if details else ""
+        raise UrdfError(f"{urdf_file}: Pinocchio could not read the URDF: {failure}{reason}")
+    return model, geometry_model
+
+
+def _numpy_chain(
+    pin: Any, model: Any, actuated_names: Sequence[str]
+) -> tuple[_ChainJoint, ...] | None:
+    """The reduced model's joints for :meth:`UrdfArm.joint_transforms` (None: a joint that is
+    neither a revolute nor a prismatic joint about a fixed axis, e.g. a helical one)."""
+    data = model.createData()
+    pin.forwardKinematics(model, data, pin.neutral(model))
+    chain = []
+    for j in range(1, model.njoints):
+        if model.joints[j].nv != 1:
+            return None
+        # the motion subspace, (linear, angular); constant for revolute and prismatic joints
+        subspace = np.asarray(data.joints[j].S, dtype=float).reshape(6)
+        linear, angular = subspace[:3], subspace[3:]
+        revolute = bool(np.allclose(linear, 0.0, atol=1e-12))
+        if not revolute and not np.allclose(angular, 0.0, atol=1e-12):
+            return None
+        axis = angular if revolute else linear
+        chain.append(
+            _ChainJoint(
+                parent=int(model.parents[j]),
+                placement=_read_only(model.jointPlacements[j].homogeneous),
+                axis=_read_only(axis / np.linalg.norm(axis)),
+                revolute=revolute,
+                column=list(actuated_names).index(str(model.names[j])),
+            )
+        )
+    return tuple(chain)
+
+
+def _read_only(values: FloatArray) -> FloatArray:
+    out = np.array(values, dtype=float)
+    out.setflags(write=False)
+    return out
+
+
+def convex_hull(geometry: Any) -> Any:
+    """The convex hull (a coal ``Convex``) of a mesh (BVH model); other geometries as given.
+
+    The hull is computed once (qhull) and kept on the mesh object (``geometry.convex``).
+    """
+    _, coal = require()
+    if not isinstance(geometry, coal.BVHModelBase):
+        return geometry
+    if geometry.convex is None:
+        try:
+            geometry.buildConvexHull(False, "Qt")
+        except Exception:  # coal built without qhull: the vertices as a convex set
+            geometry.buildConvexRepresentation(False)
+    return geometry.convex
 
 
 def _select_joints(
@@ -510,7 +649,9 @@ def load_arm(
     UrdfUnavailable
         Pinocchio or coal is not installed.
     """
-    pin, coal = require()
+    if collision not in ("hulls", "meshes"):
+        raise ValueError(f"collision must be 'hulls' or 'meshes', got {collision!r}")
+    pin, _ = require()
     urdf_file = Path(urdf_file)
     packages = dict(packages or {})
     mass_model = mass or MassModel()
@@ -533,10 +674,7 @@ def load_arm(
     )
     _resolve_collision_meshes(links, urdf_file, packages)
 
-    try:
-        full_model = pin.buildModelFromXML(ET.tostring(root, encoding="unicode"))
-    except Exception as exc:  # Pinocchio raises ValueError or RuntimeError
-        raise UrdfError(f"{urdf_file}: Pinocchio could not read the URDF: {exc}") from None
+    full_model, _ = _build(pin, ET.tostring(root, encoding="unicode"), urdf_file, geometry=False)
     actuated = _select_joints(full_model, joints, urdf_joints, urdf_file)
     actuated_names = [str(full_model.names[j]) for j in actuated]
     for name in actuated_names:
@@ -553,13 +691,10 @@ def load_arm(
         for link_name in _descendants(urdf_joints[name].child, joint_list):
             if link_name not in moving and link_name in links:
                 moving.append(link_name)
-    apply_mass_model(mass_model, links, moving, urdf_file)
-    xml = ET.tostring(root, encoding="unicode")
-    try:
-        full_model = pin.buildModelFromXML(xml)
-        full_geometry = pin.buildGeomFromUrdfString(full_model, xml, pin.GeometryType.COLLISION)
-    except Exception as exc:
-        raise UrdfError(f"{urdf_file}: Pinocchio could not read the URDF: {exc}") from None
+    apply_mass_model(mass_model, links, moving, urdf_file, links_with_geometry)
+    full_model, full_geometry = _build(
+        pin, ET.tostring(root, encoding="unicode"), urdf_file, geometry=True
+    )
     locked = [
         j for j in range(1, full_model.njoints) if str(full_model.names[j]) not in actuated_names
     ]
@@ -576,6 +711,8 @@ def load_arm(
     q_size = tuple(int(model.joints[j].nq) for j in joint_ids)
     v_index = tuple(int(model.joints[j].idx_v) for j in joint_ids)
 
+    chain = _numpy_chain(pin, model, actuated_names)
+
     frame_names = [str(frame.name) for frame in model.frames]
     if tcp_frame is None:
         bodies = [f for f in model.frames if f.type == pin.FrameType.BODY]
@@ -590,6 +727,11 @@ def load_arm(
 
     limits = np.array([_limits(urdf_joints[name], urdf_file) for name in actuated_names])
     limits = limits.reshape(len(actuated_names), 4)
+    position_limits, velocity_limits, effort_limits = (
+        _read_only(limits[:, :2]),
+        _read_only(limits[:, 2]),
+        _read_only(limits[:, 3]),
+    )
     link_masses = {}
     moving_inertials: dict[str, LinkInertial | None] = {}
     for name, link in links.items():
@@ -601,19 +743,11 @@ def load_arm(
 
     objects = list(geometry_model.geometryObjects)
     mesh_geometries = tuple(obj.geometry for obj in objects)
-    if collision == "hulls":
-        hulls = []
-        for geometry in mesh_geometries:
-            if isinstance(geometry, coal.BVHModelBase):
-                geometry.buildConvexRepresentation(False)
-                hulls.append(geometry.convex)
-            else:
-                hulls.append(geometry)
-        collision_geometries = tuple(hulls)
-    elif collision == "meshes":
-        collision_geometries = mesh_geometries
-    else:
-        raise ValueError(f"collision must be 'hulls' or 'meshes', got {collision!r}")
+    collision_geometries = (
+        tuple(convex_hull(geometry) for geometry in mesh_geometries)
+        if collision == "hulls"
+        else mesh_geometries
+    )
     for geometry in collision_geometries:
         geometry.computeLocalAABB()
 
@@ -621,9 +755,9 @@ def load_arm(
         name=str(root.get("name", urdf_file.stem)),
         urdf_file=urdf_file,
         joint_names=tuple(actuated_names),
-        position_limits_rad=limits[:, :2].copy(),
-        velocity_limits_rad_s=limits[:, 2].copy(),
-        effort_limits_nm=limits[:, 3].copy(),
+        position_limits_rad=position_limits,
+        velocity_limits_rad_s=velocity_limits,
+        effort_limits_nm=effort_limits,
         link_masses_kg=link_masses,
         moving_mass_kg=float(sum(model.inertias[j].mass for j in range(1, model.njoints))),
         mass_source=mass_model.source,
@@ -644,6 +778,11 @@ def load_arm(
         _q_index=q_index,
         _q_size=q_size,
         _v_index=v_index,
+        _chain=chain,
+        _geometry_local=_read_only(
+            np.array([obj.placement.homogeneous for obj in objects], dtype=float).reshape(-1, 4, 4)
+        ),
+        _geometry_joints=tuple(int(obj.parentJoint) for obj in objects),
         _tcp_joint=int(frame.parentJoint),
         _tcp_placement=tcp_placement,
     )

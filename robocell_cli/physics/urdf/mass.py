@@ -18,15 +18,12 @@ import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING, Literal
+from typing import Literal, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
 
 from robocell_cli.physics.urdf import UrdfError
-
-if TYPE_CHECKING:
-    from robocell_cli.physics.urdf.arm import UrdfArm
 
 FloatArray = NDArray[np.float64]
 
@@ -58,8 +55,9 @@ class MassModel:
         Share of ``total_moving_mass_kg`` per URDF link name.  Links not named share the
         rest in proportion to their URDF masses; if every moving link is named, the shares
         must sum to 1.  ``None``: every link in proportion to its URDF mass.  A moving link
-        with no or a zero-mass inertial needs a share (it becomes a point mass at its
-        inertial origin, or at the link origin if it has no inertial).
+        with geometry but no or a zero-mass inertial needs a share (it becomes a point mass
+        at its inertial origin, or at the link origin if it has no inertial); massless links
+        without geometry (frames such as ``tool0``) stay massless.
     """
 
     kind: Literal["urdf", "data_sheet"] = "urdf"
@@ -191,6 +189,7 @@ def apply_mass_model(
     links: Mapping[str, ET.Element],
     moving_links: Sequence[str],
     urdf_file: Path,
+    links_with_geometry: frozenset[str] = frozenset(),
 ) -> None:
     """Rescale the moving links' ``<inertial>`` elements in place as ``mass_model`` says.
 
@@ -204,12 +203,16 @@ def apply_mass_model(
         Names of the links the actuated joints move.
     urdf_file
         For the messages.
+    links_with_geometry
+        Links with a visual or collision element.  A massless moving link without geometry
+        (a frame such as ``tool0`` or ``flange``) stays massless; one with geometry needs a
+        share in ``mass_model.fractions``.
 
     Raises
     ------
     UrdfError
-        A share for a link that is not moving, shares over 1, or a moving link without mass
-        and without a share.
+        A share for a link that is not moving, shares over 1, or a moving link with geometry
+        but without mass and without a share.
     """
     if mass_model.kind == "urdf":
         return
@@ -226,7 +229,12 @@ def apply_mass_model(
     for name in moving_links:
         inertial = read_inertial(links[name], urdf_file)
         urdf_masses[name] = 0.0 if inertial is None else inertial.mass_kg
-    rest = [name for name in moving_links if name not in fractions]
+    frames = {
+        name
+        for name in moving_links
+        if urdf_masses[name] <= 0.0 and name not in links_with_geometry and name not in fractions
+    }
+    rest = [name for name in moving_links if name not in fractions and name not in frames]
     rest_share = 1.0 - sum(fractions.values())
     if rest_share < -_FRACTION_SUM_TOLERANCE or (
         not rest and abs(rest_share) > _FRACTION_SUM_TOLERANCE
@@ -245,8 +253,39 @@ def apply_mass_model(
     new_masses = {name: share * total for name, share in fractions.items()}
     for name in rest:
         new_masses[name] = total * max(rest_share, 0.0) * urdf_masses[name] / rest_urdf_mass
-    for name in moving_links:
-        _scale_inertial(links[name], new_masses[name], urdf_file)
+    for name, new_mass in new_masses.items():
+        _scale_inertial(links[name], new_mass, urdf_file)
+
+
+class ArmMasses(Protocol):
+    """What :func:`plausibility_warnings` reads of an arm (a
+    :class:`~robocell_cli.physics.urdf.arm.UrdfArm`; a protocol so this module need not
+    import the arm's)."""
+
+    @property
+    def urdf_file(self) -> Path:
+        """The URDF file."""
+        ...
+
+    @property
+    def mass_source(self) -> str:
+        """Where the masses come from."""
+        ...
+
+    @property
+    def moving_mass_kg(self) -> float:
+        """Mass the joints move, kg."""
+        ...
+
+    @property
+    def moving_link_inertials(self) -> Mapping[str, LinkInertial | None]:
+        """Inertial of each moving link (None: none)."""
+        ...
+
+    @property
+    def links_with_geometry(self) -> frozenset[str]:
+        """Links with a visual or collision element."""
+        ...
 
 
 def _inertia_problem(inertia_kg_m2: FloatArray) -> str | None:
@@ -269,7 +308,7 @@ def _moments(moments: FloatArray) -> str:
     return ", ".join(f"{m:.4g}" for m in moments)
 
 
-def plausibility_warnings(arm: UrdfArm, *, rated_payload_kg: float | None = None) -> list[str]:
+def plausibility_warnings(arm: ArmMasses, *, rated_payload_kg: float | None = None) -> list[str]:
     """Warnings about placeholder or implausible masses of a loaded arm, each with numbers.
 
     Checked: a moving link with geometry but no inertial or zero mass (links without
