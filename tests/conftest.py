@@ -19,8 +19,10 @@ SHARED_DATA = ROOT.parent / "shared" / "data"
 the repository rather than in it: ``../shared/data``."""
 
 ALL_EXAMPLE_CELLS = sorted(CELLS.glob("*.yaml"))
-EXAMPLE_CELLS = [p for p in ALL_EXAMPLE_CELLS if not p.stem.startswith("physics-")]
+EXAMPLE_CELLS = [p for p in ALL_EXAMPLE_CELLS if not p.stem.startswith(("physics-", "urdf-"))]
 """Example cells that carry measured data (replay simulator)."""
+URDF_CELLS = [p for p in ALL_EXAMPLE_CELLS if p.stem.startswith("urdf-")]
+"""Example cells with URDF robots (physics simulator with the extra robocell[urdf])."""
 PHYSICS_CELLS = [p for p in ALL_EXAMPLE_CELLS if p.stem.startswith("physics-")]
 """Example cells measured by the physics simulator."""
 INVALID_CELLS = sorted((FIXTURES / "invalid").glob("*.yaml"))

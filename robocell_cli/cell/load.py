@@ -301,7 +301,7 @@ def _validated(data: Any, file: str, tree: yaml.Node | None) -> Cell:
             ]
         )
     try:
-        return Cell.model_validate(data)
+        return Cell.model_validate(data, context={"base_dir": _base_dir(file)})
     except ValidationError as exc:
         problems = [
             _problem(
@@ -316,6 +316,13 @@ def _validated(data: Any, file: str, tree: yaml.Node | None) -> Cell:
         raise InputError(problems) from None
     except CellCrossReferenceError as exc:
         raise InputError([_problem(file, tree, loc, msg) for loc, msg in exc.problems]) from None
+
+
+def _base_dir(file: str) -> Path:
+    """Where the relative paths of cell ``file`` start (URDFs, meshes): its directory, the
+    current directory for a cell not read from a file."""
+    path = Path(file)
+    return path.resolve().parent if path.is_file() else Path.cwd()
 
 
 def load_cell(path: str | Path, max_bytes: int | None = None) -> Cell:

@@ -26,6 +26,7 @@ from pydantic import (
     model_validator,
 )
 
+from robocell_cli.physics.hardware import ControllerAngle, Drives, Obstacle, UrdfSource
 from robocell_cli.physics.robot_parameters import PRESET_NAMES, PresetName, RobotParameters
 
 Phase = Literal["N", "M", "W"]
@@ -432,10 +433,12 @@ class BasePose(StrictModel):
 
 
 class RobotModelRef(StrictModel):
-    """Physical robot model for the physics simulator: a preset or inline parameters.
+    """Physical robot model for the physics simulator: a preset, inline parameters, or a URDF
+    with its drives.
 
-    Both are validated here, at load time, field by field (an error names the exact field
-    of the file); the physics numerics are not imported for that.
+    All are validated here, at load time, field by field (an error names the exact field
+    of the file); the physics numerics are not imported for that, and a URDF is read with
+    the standard library (:mod:`robocell_cli.physics.hardware`).
     """
 
     preset: PresetName | None = Field(
@@ -446,15 +449,52 @@ class RobotModelRef(StrictModel):
         description="Inline robot parameters: a preset with fields replaced, or a complete "
         "spec (see docs/physics.md).",
     )
+    urdf: UrdfSource | None = Field(
+        default=None, description="A URDF robot (see docs/cell-format.md, URDF robots)."
+    )
+    drives: Drives | None = Field(
+        default=None, description="The drive train of a URDF robot: a preset's or given."
+    )
+    controller_angles: dict[str, ControllerAngle] | None = Field(
+        default=None,
+        description="Per URDF joint: urdf angle = sign * controller value + offset_deg "
+        "(default sign 1, offset 0).",
+    )
     payload: Annotated[float, Field(ge=0)] = Field(
-        default=0.0, description="Payload carried at the flange, kg."
+        default=0.0, description="Payload carried at the flange (a URDF robot: at its TCP), kg."
     )
 
     @model_validator(mode="after")
     def _one_source(self) -> RobotModelRef:
-        if (self.preset is None) == (self.parameters is None):
-            raise ValueError("give exactly one of preset or parameters")
+        sources = [self.preset, self.parameters, self.urdf]
+        if sum(source is not None for source in sources) != 1:
+            raise ValueError("give exactly one of preset, parameters or urdf")
+        if self.urdf is None:
+            if self.drives is not None or self.controller_angles is not None:
+                raise ValueError("drives and controller_angles belong to a urdf model")
+            return self
+        if self.drives is None:
+            raise ValueError("a urdf model needs its drives: {preset: ...} or the values")
+        joints = self.urdf.joint_names
+        problems = self.drives.problems(len(joints), _urdf_has_speeds(self.urdf, joints))
+        for name in self.controller_angles or {}:
+            if name not in joints:
+                problems.append(
+                    f"controller_angles: {name!r} is not an actuated joint ({', '.join(joints)})"
+                )
+        if problems:
+            raise ValueError("; ".join(problems))
         return self
+
+    @property
+    def n_joints(self) -> int | None:
+        """The actuated joints of a URDF model (``None``: a built-in 6-axis model)."""
+        return len(self.urdf.joint_names) if self.urdf is not None else None
+
+
+def _urdf_has_speeds(urdf: UrdfSource, joints: tuple[str, ...]) -> bool:
+    """Whether the URDF gives a positive velocity limit for every actuated joint."""
+    return all(urdf.outline.velocity_limits.get(name, 0.0) > 0.0 for name in joints)
 
 
 class IdleMode(StrictModel):
@@ -631,6 +671,10 @@ class Cell(StrictModel):
     compatible_positions: list[CompatiblePositions] = Field(
         default_factory=list,
         description="Allowed position pairs of two vertices (handovers); see CompatiblePositions.",
+    )
+    obstacles: list[Obstacle] = Field(
+        default_factory=list,
+        description="Fixed boxes and meshes robots must not touch (physics simulator).",
     )
 
     _vertex_by_name: dict[str, Vertex] | None = PrivateAttr(default=None)

@@ -59,11 +59,64 @@ def cross_reference_problems(cell: Cell) -> list[Problem]:
             problems.extend(vertex_problems(cell, r, v))
         if robot.has_alternatives:
             problems.extend(alternative_problems(cell, r))
+        problems.extend(joint_count_problems(cell, r))
+    problems.extend(obstacle_problems(cell))
     problems.extend(link_problems(cell, robot_of))
     problems.extend(zone_problems(cell, robot_of))
     problems.extend(compatible_position_problems(cell, robot_of))
     if not problems:
         problems.extend(zero_height_cycle_problems(cell))
+    return problems
+
+
+def joint_count_problems(cell: Cell, r: int) -> list[Problem]:
+    """Every joint list of a URDF robot (home, operations, positions, via-points) has one
+    value per actuated joint (the built-in 6-axis models check theirs when simulated)."""
+    robot = cell.robots[r]
+    n = robot.model.n_joints if robot.model is not None else None
+    if n is None:
+        return []
+    lists: list[tuple[Location, list[float] | None]] = [(("robots", r, "home"), robot.home)]
+    for v, vertex in enumerate(robot.vertices):
+        where: Location = ("robots", r, "vertices", v)
+        lists += [
+            ((*where, "operations", k, "joints"), op.joints)
+            for k, op in enumerate(vertex.operations)
+        ]
+        lists += [
+            ((*where, "positions", k, "joints"), p.joints)
+            for k, p in enumerate(vertex.positions or [])
+        ]
+        for k, path in enumerate(vertex.paths or []):
+            lists += [
+                ((*where, "paths", k, "via", j, "joints"), op.joints)
+                for j, op in enumerate(path.via or [])
+            ]
+    return [
+        (loc, f"{len(values)} joint values; the robot's URDF model has {n} actuated joints")
+        for loc, values in lists
+        if values is not None and len(values) != n
+    ]
+
+
+def obstacle_problems(cell: Cell) -> list[Problem]:
+    """Obstacle names are unique and differ from the robots' names."""
+    problems: list[Problem] = []
+    seen: dict[str, int] = {}
+    robots = {robot.name for robot in cell.robots}
+    for k, obstacle in enumerate(cell.obstacles):
+        loc: Location = ("obstacles", k, "name")
+        if obstacle.name in seen:
+            problems.append(
+                (
+                    loc,
+                    f"obstacle name {obstacle.name!r} already used by "
+                    f"obstacles[{seen[obstacle.name]}]",
+                )
+            )
+        elif obstacle.name in robots:
+            problems.append((loc, f"obstacle name {obstacle.name!r} is a robot's name"))
+        seen.setdefault(obstacle.name, k)
     return problems
 
 

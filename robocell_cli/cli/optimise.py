@@ -381,6 +381,8 @@ def run_anytime_command(
         )
     elif outcome.check is not None and not outcome.check.ok:
         problems += [f"checker: {v}" for v in outcome.check.violations]
+    elif simulation is not None and simulation.faults:
+        problems += outcome.failure_reasons()
     elif simulation is not None and simulation.collisions:
         shown = ", ".join(
             f"{c.pair_label()} on [{c.start:.6g}, {c.end:.6g}] s" for c in simulation.collisions[:3]

@@ -118,6 +118,7 @@ def simulate(
         "energy": outcome.energy,
         "vertices": [asdict(v) for v in outcome.vertices],
         "collisions": [asdict(c) for c in outcome.collisions],
+        "faults": [asdict(f) for f in outcome.faults],
         "units": {"time": "s", "energy": "J", "speed": "%"},
     }
     text = json.dumps(doc, indent=2)
@@ -143,9 +144,17 @@ def simulate(
     stdout.print(
         f"{model.name} in {run.simulator}: cycle time "
         f"{number(outcome.cycle_time, 3, grouping=False)} s, "
-        f"energy {energy}, {len(outcome.collisions)} collision(s)",
+        f"energy {energy}, {len(outcome.collisions)} collision(s)"
+        + (f", {len(outcome.faults)} path fault(s)" if outcome.faults else ""),
         markup=False,
     )
+    for f in outcome.faults:
+        stdout.print(
+            f"  path fault {f.label()} during "
+            f"[{number(f.start, 3, grouping=False)}, {number(f.end, 3, grouping=False)}] s "
+            "(no schedule avoids it: change the path or the obstacle)",
+            markup=False,
+        )
     for c in outcome.collisions:
         stdout.print(
             f"  collision {c.pair_label()} during "

@@ -16,7 +16,7 @@ is not checked.
 
 from __future__ import annotations
 
-from collections.abc import Hashable, Sequence
+from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -220,7 +220,9 @@ class Contact:
         return (self.label_a, self.label_b, self.t_start, self.t_end)
 
 
-def _runs(flags: NDArray[np.bool_], keys: list[tuple[Hashable, Hashable]]) -> list[tuple[int, int]]:
+def contact_runs(
+    flags: NDArray[np.bool_], keys: Sequence[tuple[Hashable, Hashable]]
+) -> list[tuple[int, int]]:
     """Maximal runs ``[i, j]`` of consecutive True flags with equal keys."""
     runs: list[tuple[int, int]] = []
     start: int | None = None
@@ -241,6 +243,8 @@ def check_collisions(
     *,
     cycle_time_s: float,
     clearance_m: float = 0.0,
+    distance: Callable[[PlacedRobot, FloatArray, PlacedRobot, FloatArray], FloatArray]
+    | None = None,
 ) -> list[Contact]:
     """Contacts between different robots over one sampled cycle.
 
@@ -256,6 +260,10 @@ def check_collisions(
     clearance_m
         Safety margin: robots closer than this are in contact (default 0: only
         interpenetration counts).
+    distance
+        Surface distances of two placed robots at paired poses (default
+        :func:`robot_distances`, the capsules; :class:`robocell_cli.physics.scene.Scene`
+        gives coal's).
 
     Returns
     -------
@@ -288,16 +296,17 @@ def check_collisions(
             )
         poses.append(tl.poses_rad(times))
     threshold = clearance_m - CONTACT_TOLERANCE_M
+    measure = robot_distances if distance is None else distance
     contacts: list[Contact] = []
     for i in range(len(timelines)):
         for j in range(i + 1, len(timelines)):
             a, b = timelines[i], timelines[j]
-            distance = robot_distances(a.robot, poses[i], b.robot, poses[j])
-            flags = distance < threshold
+            gap = measure(a.robot, poses[i], b.robot, poses[j])
+            flags = gap < threshold
             if not np.any(flags):
                 continue
             keys = [(la, lb) for la, lb in zip(a.labels, b.labels, strict=True)]
-            runs = _runs(flags, keys)
+            runs = contact_runs(flags, keys)
             wraps = (
                 len(runs) > 1
                 and runs[0][0] == 0
@@ -310,7 +319,7 @@ def check_collisions(
                     (
                         float(times[start]),
                         float(times[stop]),
-                        float(distance[start : stop + 1].min()),
+                        float(gap[start : stop + 1].min()),
                         keys[start],
                     )
                 )

@@ -113,13 +113,28 @@ def inverse_dynamics(
     numpy.ndarray
         ``(N, 6)`` torques each joint must apply, N m.
     """
-    q_arr = as_pose_array(q)
-    qd_arr = as_pose_array(qd)
-    qdd_arr = as_pose_array(qdd)
+    q_arr = as_pose_array(q, robot.n_joints)
+    qd_arr = as_pose_array(qd, robot.n_joints)
+    qdd_arr = as_pose_array(qdd, robot.n_joints)
     if not q_arr.shape == qd_arr.shape == qdd_arr.shape:
         raise ValueError(
             f"q, qd and qdd must have the same shape, got {q_arr.shape}, {qd_arr.shape}, "
             f"{qdd_arr.shape}"
+        )
+    if robot.rigid_body is not None:
+        com = np.asarray(payload_com_m, dtype=float).reshape(3)
+        return robot.rigid_body.inverse_dynamics(
+            q_arr,
+            qd_arr,
+            qdd_arr,
+            payload_kg=payload_kg,
+            payload_com_m=(float(com[0]), float(com[1]), float(com[2])),
+            payload_inertia_kg_m2=(
+                None
+                if payload_inertia_kg_m2 is None
+                else np.asarray(payload_inertia_kg_m2, dtype=float)
+            ),
+            gravity_m_s2=gravity_m_s2,
         )
     n = q_arr.shape[0]
     masses, coms_local, inertias_local = link_inertials(
@@ -189,8 +204,8 @@ def gravity_torques(
     payload_com_m: ArrayLike = (0.0, 0.0, 0.0),
     gravity_m_s2: float = STANDARD_GRAVITY_M_S2,
 ) -> FloatArray:
-    """``(N, 6)`` rigid-body torques that hold the arm still at ``q`` (no balancer), N m."""
-    q_arr = as_pose_array(q)
+    """``(N, n)`` rigid-body torques that hold the arm still at ``q`` (no balancer), N m."""
+    q_arr = as_pose_array(q, robot.n_joints)
     zeros = np.zeros_like(q_arr)
     return inverse_dynamics(
         robot,
@@ -210,16 +225,17 @@ def counterbalance_torques(robot: RobotModel, q: ArrayLike) -> FloatArray:
     ``c cos(q2) + s sin(q2)`` with ``(c, s) = robot.counterbalance_a2_coefficients_nm``;
     the drives supply the rest of the gravity torque.
     """
-    q_arr = as_pose_array(q)
+    q_arr = as_pose_array(q, robot.n_joints)
     c, s = robot.counterbalance_a2_coefficients_nm
     out = np.zeros_like(q_arr)
-    out[:, 1] = c * np.cos(q_arr[:, 1]) + s * np.sin(q_arr[:, 1])
+    if c or s:  # a balancer on A2: the built-in 6-axis arms only
+        out[:, 1] = c * np.cos(q_arr[:, 1]) + s * np.sin(q_arr[:, 1])
     return out
 
 
 def friction_torques(robot: RobotModel, qd: ArrayLike) -> FloatArray:
     """``(N, 6)`` joint-side friction torques ``b qd + tau_c tanh(qd / eps)``, N m."""
-    qd_arr = as_pose_array(qd)
+    qd_arr = as_pose_array(qd, robot.n_joints)
     viscous = np.array([j.viscous_friction_nm_s_per_rad for j in robot.joints])
     coulomb = np.array([j.coulomb_friction_nm for j in robot.joints])
     return viscous * qd_arr + coulomb * np.tanh(qd_arr / COULOMB_SMOOTHING_RAD_S)
@@ -227,7 +243,7 @@ def friction_torques(robot: RobotModel, qd: ArrayLike) -> FloatArray:
 
 def rotor_inertia_torques(robot: RobotModel, qdd: ArrayLike) -> FloatArray:
     """``(N, 6)`` joint-side torques accelerating the motor rotors, ``J_m r^2 qdd``, N m."""
-    qdd_arr = as_pose_array(qdd)
+    qdd_arr = as_pose_array(qdd, robot.n_joints)
     reflected = np.array([j.rotor_inertia_kg_m2 * j.gear_ratio**2 for j in robot.joints])
     return reflected * qdd_arr
 

@@ -153,8 +153,8 @@ def power_trace(
     PowerTrace
         The power flows per sample.
     """
-    q_arr = as_pose_array(q)
-    qd_arr = as_pose_array(qd)
+    q_arr = as_pose_array(q, robot.n_joints)
+    qd_arr = as_pose_array(qd, robot.n_joints)
     tau = drive_torques(
         robot,
         q_arr,
@@ -196,7 +196,7 @@ def holding_torques(
     payload_com_m: ArrayLike = (0.0, 0.0, 0.0),
 ) -> FloatArray:
     """``(N, 6)`` joint-side torques the drives apply to hold ``q_deg`` still, N m."""
-    q = np.radians(as_pose_array(q_deg))
+    q = np.radians(as_pose_array(q_deg, robot.n_joints))
     return gravity_torques(
         robot, q, payload_kg=payload_kg, payload_com_m=payload_com_m
     ) - counterbalance_torques(robot, q)

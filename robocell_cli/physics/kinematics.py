@@ -121,6 +121,8 @@ def link_frames(robot: RobotModel, q_rad: ArrayLike) -> LinkFrames:
 
 def tcp_positions(robot: RobotModel, q_rad: ArrayLike) -> FloatArray:
     """``(N, 3)`` tool centre point positions in the robot frame, m."""
+    if robot.rigid_body is not None:
+        return robot.rigid_body.tcp_positions(as_pose_array(q_rad, robot.n_joints))
     return link_frames(robot, q_rad).tcp_m
 
 

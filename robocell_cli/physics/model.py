@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -40,6 +41,35 @@ BRAKES = "brakes"
 """Idle mode: motors off and brakes applied, drives powered."""
 BUS_OFF = "bus-off"
 """Idle mode: brakes applied and the drive bus switched off."""
+
+
+class RigidBody(Protocol):
+    """Kinematics and rigid-body dynamics from another source than the built-in chain (a
+    URDF through Pinocchio, :mod:`robocell_cli.physics.urdf`): any number of joints, joint
+    frames rotated at zero.  Arrays are ``(N, n_joints)``, angles rad, SI units."""
+
+    @property
+    def n_joints(self) -> int:
+        """Actuated joints."""
+        ...
+
+    def inverse_dynamics(
+        self,
+        q_rad: NDArray[np.float64],
+        qd_rad_s: NDArray[np.float64],
+        qdd_rad_s2: NDArray[np.float64],
+        *,
+        payload_kg: float = 0.0,
+        payload_com_m: tuple[float, float, float] = (0.0, 0.0, 0.0),
+        payload_inertia_kg_m2: NDArray[np.float64] | None = None,
+        gravity_m_s2: float = STANDARD_GRAVITY_M_S2,
+    ) -> NDArray[np.float64]:
+        """``(N, n)`` torques each joint applies (links and a payload at the TCP), N m."""
+        ...
+
+    def tcp_positions(self, q_rad: NDArray[np.float64]) -> NDArray[np.float64]:
+        """``(N, 3)`` tool centre points in the robot frame, m."""
+        ...
 
 
 @dataclass(frozen=True)
@@ -313,6 +343,10 @@ class RobotModel:
         (spring-like) torque.
     spec
         The compact spec the model was built from, if any.
+    rigid_body
+        Kinematics and dynamics from another source (a URDF): then ``joints`` may be any
+        number (their drives and limits; their origins and axes are information),
+        ``links`` and the capsules are empty, and collisions use the source's geometry.
     """
 
     name: str
@@ -332,54 +366,68 @@ class RobotModel:
     payload_gyration_radius_m: float = 0.0
     counterbalance_a2_coefficients_nm: tuple[float, float] = (0.0, 0.0)
     spec: KukaLikeSpec | None = field(default=None, compare=False, repr=False)
+    rigid_body: RigidBody | None = field(default=None, compare=False, repr=False)
 
     def __post_init__(self) -> None:
+        if self.rigid_body is not None:
+            if len(self.joints) != self.rigid_body.n_joints or self.links:
+                raise ValueError(
+                    f"robot {self.name!r}: a model of {self.rigid_body.n_joints} joints needs "
+                    f"as many joint drives and no links, got {len(self.joints)} and "
+                    f"{len(self.links)}"
+                )
+            return
         if len(self.joints) != N_JOINTS or len(self.links) != N_JOINTS:
             raise ValueError(
                 f"robot {self.name!r}: a model needs {N_JOINTS} joints and {N_JOINTS} links, "
                 f"got {len(self.joints)} and {len(self.links)}"
             )
 
+    @property
+    def n_joints(self) -> int:
+        """Actuated joints (six for the built-in arms)."""
+        return len(self.joints)
+
     # -- convenience arrays (SI units, radians) -------------------------------------------
     @property
     def joint_origins_m(self) -> NDArray[np.float64]:
-        """(6, 3) joint origins in their parent link frames."""
+        """(n, 3) joint origins in their parent link frames."""
         return np.array([j.origin_m for j in self.joints], dtype=float)
 
     @property
     def joint_axes(self) -> NDArray[np.float64]:
-        """(6, 3) unit joint axes."""
+        """(n, 3) unit joint axes."""
         axes = np.array([j.axis for j in self.joints], dtype=float)
         return axes / np.linalg.norm(axes, axis=1, keepdims=True)
 
     @property
     def lower_limits_rad(self) -> NDArray[np.float64]:
-        """(6,) lower joint position limits, rad."""
+        """(n,) lower joint position limits, rad."""
         return np.radians([j.position_limits_deg[0] for j in self.joints])
 
     @property
     def upper_limits_rad(self) -> NDArray[np.float64]:
-        """(6,) upper joint position limits, rad."""
+        """(n,) upper joint position limits, rad."""
         return np.radians([j.position_limits_deg[1] for j in self.joints])
 
     @property
     def max_speed_rad_s(self) -> NDArray[np.float64]:
-        """(6,) joint speed limits at 100 %, rad/s."""
+        """(n,) joint speed limits at 100 %, rad/s."""
         return np.radians([j.max_speed_deg_s for j in self.joints])
 
     @property
     def max_acceleration_rad_s2(self) -> NDArray[np.float64]:
-        """(6,) joint acceleration limits, rad/s^2."""
+        """(n,) joint acceleration limits, rad/s^2."""
         return np.radians([j.max_acceleration_deg_s2 for j in self.joints])
 
     @property
     def max_jerk_rad_s3(self) -> NDArray[np.float64]:
-        """(6,) joint jerk limits, rad/s^3."""
+        """(n,) joint jerk limits, rad/s^3."""
         return np.radians([j.max_jerk_deg_s3 for j in self.joints])
 
     @property
     def gear_ratios(self) -> NDArray[np.float64]:
-        """(6,) gear ratios (motor speed / joint speed)."""
+        """(n,) gear ratios (motor speed / joint speed)."""
         return np.array([j.gear_ratio for j in self.joints], dtype=float)
 
     @property

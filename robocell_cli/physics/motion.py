@@ -17,7 +17,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from robocell_cli.physics.energy import PowerTrace, holding_power_w, power_trace, trapezoid_j
 from robocell_cli.physics.kinematics import tcp_positions
-from robocell_cli.physics.model import N_JOINTS, RobotModel
+from robocell_cli.physics.model import RobotModel
 from robocell_cli.physics.trajectory import (
     ProfileKind,
     Trajectory,
@@ -36,12 +36,12 @@ DEFAULT_DT_S = 0.004
 #: The five joint-speed limits at which the thesis samples every vertex, %.
 STANDARD_SPEED_LIMITS_PCT: tuple[float, ...] = (10.0, 32.5, 55.0, 77.5, 100.0)
 
-Six = tuple[float, float, float, float, float, float]
+PerJoint = tuple[float, ...]
+"""One value per joint (six for the built-in arms)."""
 
 
-def _six(values: ArrayLike) -> Six:
-    v = np.asarray(values, dtype=float).reshape(N_JOINTS)
-    return (float(v[0]), float(v[1]), float(v[2]), float(v[3]), float(v[4]), float(v[5]))
+def _six(values: ArrayLike) -> PerJoint:
+    return tuple(float(v) for v in np.asarray(values, dtype=float).reshape(-1))
 
 
 @dataclass(frozen=True)
@@ -70,13 +70,13 @@ class KinematicFeatures:
     duration_s: float
     tcp_path_length_m: float
     tcp_via_distance_m: float
-    joint_displacement_rad: Six
-    max_abs_speed_rad_s: Six
-    avg_abs_speed_rad_s: Six
-    max_abs_acceleration_rad_s2: Six
-    avg_abs_acceleration_rad_s2: Six
-    max_abs_jerk_rad_s3: Six
-    avg_abs_jerk_rad_s3: Six
+    joint_displacement_rad: PerJoint
+    max_abs_speed_rad_s: PerJoint
+    avg_abs_speed_rad_s: PerJoint
+    max_abs_acceleration_rad_s2: PerJoint
+    avg_abs_acceleration_rad_s2: PerJoint
+    max_abs_jerk_rad_s3: PerJoint
+    avg_abs_jerk_rad_s3: PerJoint
 
     def as_dict(self) -> dict[str, float]:
         """Flat ``name -> value`` mapping, per-joint values as ``<name>_a<k>``."""

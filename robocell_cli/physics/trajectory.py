@@ -75,9 +75,9 @@ class ViaPoint:
     def __post_init__(self) -> None:
         # accept any sequence of numbers; store a tuple of floats (hashable)
         object.__setattr__(self, "joints_deg", tuple(float(v) for v in self.joints_deg))
-        if len(self.joints_deg) != N_JOINTS:
+        if not self.joints_deg:
             raise ValueError(
-                f"a via point needs {N_JOINTS} joint positions, got {len(self.joints_deg)}"
+                f"a via point needs joint positions ({N_JOINTS} for a built-in arm), got none"
             )
         if not all(math.isfinite(v) for v in self.joints_deg):
             raise ValueError(f"via point joint positions must be finite: {self.joints_deg}")
@@ -246,8 +246,9 @@ class Trajectory:
         times = np.clip(np.atleast_1d(np.asarray(t, dtype=float)), 0.0, self.duration_s)
         n = times.shape[0]
         if self.blend_durations_s.size == 0:
-            q = np.broadcast_to(self.start_q_rad, (n, N_JOINTS)).copy()
-            zeros = np.zeros((n, N_JOINTS))
+            joints = self.start_q_rad.shape[0]
+            q = np.broadcast_to(self.start_q_rad, (n, joints)).copy()
+            zeros = np.zeros((n, joints))
             return TrajectorySample(times, q, zeros, zeros.copy(), zeros.copy())
         durations = self.blend_durations_s[None, :]
         starts = self.blend_starts_s[None, :]
@@ -315,11 +316,16 @@ def uniform_times(duration_s: float, dt_s: float) -> FloatArray:
 
 
 def _check_limits(robot: RobotModel, q_deg: tuple[float, ...], what: str) -> None:
-    for i, (value, joint) in enumerate(zip(q_deg, robot.joints, strict=True)):
+    if len(q_deg) != robot.n_joints:
+        raise ValueError(
+            f"{what}: {len(q_deg)} joint positions; robot {robot.name!r} has "
+            f"{robot.n_joints} joints"
+        )
+    for value, joint in zip(q_deg, robot.joints, strict=True):
         lo, hi = joint.position_limits_deg
         if value < lo - LIMIT_TOLERANCE_DEG or value > hi + LIMIT_TOLERANCE_DEG:
             raise ValueError(
-                f"{what}: A{i + 1} = {value:g} deg is outside its limits [{lo:g}, {hi:g}] "
+                f"{what}: {joint.name} = {value:g} deg is outside its limits [{lo:g}, {hi:g}] "
                 f"of robot {robot.name!r}"
             )
 
@@ -376,7 +382,8 @@ def _plan_chain(
 
     def blends_for(seg_times: FloatArray) -> tuple[FloatArray, list[tuple[float, float]]]:
         vel = deltas / seg_times[:, None]
-        padded = np.vstack([np.zeros(N_JOINTS), vel, np.zeros(N_JOINTS)])
+        rest = np.zeros(deltas.shape[1])
+        padded = np.vstack([rest, vel, rest])
         return vel, [
             _blend_time(padded[k + 1] - padded[k], accel, jerk, profile) for k in range(n_seg + 1)
         ]
@@ -479,7 +486,8 @@ def plan_motion(
     arrival: list[list[float]] = []  # per chain, per waypoint: when it is reached
     for chain in chains:
         seg_times, velocities, blends = _plan_chain(chain, speed, accel, jerk, profile)
-        padded = np.vstack([np.zeros(N_JOINTS), velocities, np.zeros(N_JOINTS)])
+        rest = np.zeros(len(start))
+        padded = np.vstack([rest, velocities, rest])
         chain_arrival = [clock]
         centre = clock + 0.5 * blends[0][0]
         for k, (blend_duration, rho) in enumerate(blends):
@@ -503,7 +511,7 @@ def plan_motion(
         end_q_rad=np.radians(np.asarray(via[-1].joints_deg, dtype=float)),
         blend_starts_s=np.asarray(starts, dtype=float) / scale,
         blend_durations_s=np.asarray(durations, dtype=float) / scale,
-        blend_velocity_changes=np.asarray(changes, dtype=float).reshape(-1, N_JOINTS) * scale,
+        blend_velocity_changes=np.asarray(changes, dtype=float).reshape(-1, len(start)) * scale,
         blend_ramp_shares=np.asarray(shares, dtype=float),
         via_times_s=np.asarray(via_times, dtype=float) / scale,
         duration_s=float(clock) / scale,

@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING, Any
 from robocell_cli.solve.simulator import (
     Collision,
     Measurement,
+    PathFault,
     RunOutcome,
     SimulatedVertex,
     SimulationResult,
@@ -27,6 +28,7 @@ __all__ = [
     "ENTRY_POINT_GROUP",
     "Collision",
     "Measurement",
+    "PathFault",
     "RunOutcome",
     "SimulatedVertex",
     "SimulationResult",

@@ -59,6 +59,7 @@ from robocell_cli.physics.model import N_JOINTS, RobotModel
 from robocell_cli.physics.motion import DEFAULT_DT_S, MotionResult, simulate_motion
 from robocell_cli.physics.parameters import robot_model_from_dict
 from robocell_cli.physics.presets import preset
+from robocell_cli.physics.scene import ObstacleSpec, Scene
 from robocell_cli.physics.trajectory import PROFILES, ProfileKind, Trajectory, ViaPoint
 from robocell_cli.schedule import Schedule
 from robocell_cli.schedule.energy import VertexDraw
@@ -67,6 +68,7 @@ from robocell_cli.schedule.timeline import as_run
 from robocell_cli.simulators.base import (
     Collision,
     Measurement,
+    PathFault,
     SimulatedVertex,
     SimulationResult,
     SimulatorError,
@@ -176,6 +178,8 @@ class PhysicsSimulator:
         ref = robot.model
         if ref is None:
             raise SimulatorError(f"physics: robot {robot.name!r} has no model")
+        if ref.urdf is not None:
+            return self._urdf_model(robot)
         given = ref.parameters.model_dump(exclude_unset=True) if ref.parameters else None
         key = json.dumps({"preset": ref.preset, "parameters": given}, sort_keys=True)
         if key not in self._models:
@@ -188,15 +192,53 @@ class PhysicsSimulator:
                 raise SimulatorError(f"physics: robot {robot.name!r}: {exc}") from None
         return self._models[key]
 
-    @staticmethod
-    def _pose(values: list[float], where: str) -> Pose:
-        if len(values) != N_JOINTS:
-            raise SimulatorError(
-                f"physics: {where} has {len(values)} joint values; the model needs {N_JOINTS}"
-            )
-        return tuple(float(v) for v in values)
+    def _urdf_model(self, robot: Robot) -> RobotModel:
+        """The model of a URDF robot, built once per URDF, drives and robot name."""
+        ref = robot.model
+        assert ref is not None and ref.urdf is not None and ref.drives is not None
+        key = json.dumps(
+            {
+                "robot": robot.name,
+                "urdf": str(ref.urdf.urdf_path),
+                "packages": {k: str(v) for k, v in ref.urdf.package_dirs.items()},
+                "source": ref.urdf.model_dump(mode="json"),
+                "drives": ref.drives.model_dump(mode="json", exclude_unset=True),
+            },
+            sort_keys=True,
+        )
+        if key not in self._models:
+            # imported here: Pinocchio and coal load only for cells with URDF robots
+            from robocell_cli.physics.urdf import UrdfError, UrdfUnavailable
+            from robocell_cli.physics.urdf_robot import urdf_robot_model
 
-    def _points(self, vertex: Vertex) -> tuple[ViaPoint, ...]:
+            try:
+                self._models[key] = urdf_robot_model(robot.name, ref.urdf, ref.drives)
+            except UrdfUnavailable as exc:
+                raise SimulatorError(f"physics: robot {robot.name!r}: {exc}") from None
+            except UrdfError as exc:
+                raise SimulatorError(f"physics: robot {robot.name!r}: {exc}") from None
+        return self._models[key]
+
+    @staticmethod
+    def _pose(robot: Robot, values: list[float], where: str) -> Pose:
+        """A pose of the cell file (the controller's joint values, deg) as the model's joint
+        angles: a URDF robot's through its ``controller_angles`` (sign and offset)."""
+        ref = robot.model
+        n = ref.n_joints if ref is not None and ref.n_joints is not None else N_JOINTS
+        if len(values) != n:
+            raise SimulatorError(
+                f"physics: {where} has {len(values)} joint values; the model needs {n}"
+            )
+        if ref is None or ref.urdf is None or not ref.controller_angles:
+            return tuple(float(v) for v in values)
+        mapping = ref.controller_angles
+        out = []
+        for name, value in zip(ref.urdf.joint_names, values, strict=True):
+            angle = mapping.get(name)
+            out.append(float(value) if angle is None else angle.sign * value + angle.offset_deg)
+        return tuple(out)
+
+    def _points(self, robot: Robot, vertex: Vertex) -> tuple[ViaPoint, ...]:
         if not vertex.operations:
             raise SimulatorError(
                 f"physics: vertex {vertex.name!r} lists no operations with joints to move to"
@@ -208,10 +250,10 @@ class PhysicsSimulator:
                     f"physics: operation {op.name!r} of vertex {vertex.name!r} has no joints"
                 )
             where = f"operation {op.name!r} of vertex {vertex.name!r}"
-            points.append(ViaPoint(self._pose(op.joints, where), op.zone))
+            points.append(ViaPoint(self._pose(robot, op.joints, where), op.zone))
         return tuple(points)
 
-    def end_pose(self, vertex: Vertex, position: str | None) -> Pose:
+    def end_pose(self, robot: Robot, vertex: Vertex, position: str | None) -> Pose:
         """Where the movement into ``vertex`` ends: the joints of its position ``position``
         (the only one for ``None``) when it gives them, else its last operation's joints."""
         index = vertex.position_index(position)
@@ -221,8 +263,9 @@ class PhysicsSimulator:
             joints = vertex.positions[index].joints
             if joints is not None:
                 name = vertex.positions[index].name
-                return self._pose(joints, f"position {name!r} of vertex {vertex.name!r}")
-        return self._points(vertex)[-1].joints_deg
+                where = f"position {name!r} of vertex {vertex.name!r}"
+                return self._pose(robot, joints, where)
+        return self._points(robot, vertex)[-1].joints_deg
 
     def _path_motion(self, robot: Robot, vertex: Vertex, path: Path) -> _VertexMotion:
         """The movement along ``path`` into ``vertex`` (see the module docstring)."""
@@ -232,24 +275,24 @@ class PhysicsSimulator:
             raise SimulatorError(
                 f"physics: path into {vertex.name!r} starts at unknown vertex {path.from_!r}"
             ) from None
-        start = self.end_pose(source, path.from_position)
+        start = self.end_pose(robot, source, path.from_position)
         if path.via is not None:
             via = []
             for k, op in enumerate(path.via):
                 where = f"via-point {k + 1} ({op.name!r}) of a path into {vertex.name!r}"
                 if op.joints is None:
                     raise SimulatorError(f"physics: {where} has no joints")
-                via.append(ViaPoint(self._pose(op.joints, where), op.zone))
+                via.append(ViaPoint(self._pose(robot, op.joints, where), op.zone))
         else:
-            via = list(self._points(vertex)[:-1])
-        end = ViaPoint(self.end_pose(vertex, path.to_position), "fine")
+            via = list(self._points(robot, vertex)[:-1])
+        end = ViaPoint(self.end_pose(robot, vertex, path.to_position), "fine")
         return _VertexMotion(start, (*via, end))
 
     def cycle_start_pose(self, robot: Robot) -> Pose:
         """Where the robot is at its cycle start: ``home``, else the end of its last vertex."""
         if robot.home is not None:
-            return self._pose(robot.home, f"home of robot {robot.name!r}")
-        return self.end_pose(robot.vertices[-1], None)
+            return self._pose(robot, robot.home, f"home of robot {robot.name!r}")
+        return self.end_pose(robot, robot.vertices[-1], None)
 
     def _motions(self, robot: Robot, start: Pose | None = None) -> dict[str, _VertexMotion]:
         """The movements of the vertices without paths, each from where the vertex before
@@ -257,10 +300,11 @@ class PhysicsSimulator:
         start = self.cycle_start_pose(robot) if start is None else start
         out: dict[str, _VertexMotion] = {}
         for vertex in robot.vertices:
-            points = self._points(vertex)
+            points = self._points(robot, vertex)
             if vertex.positions is not None and len(vertex.positions) == 1:
                 last = points[-1]
-                points = (*points[:-1], ViaPoint(self.end_pose(vertex, None), last.zone))
+                end = self.end_pose(robot, vertex, None)
+                points = (*points[:-1], ViaPoint(end, last.zone))
             if vertex.paths is None:
                 out[vertex.name] = _VertexMotion(start, points)
             start = points[-1].joints_deg
@@ -489,8 +533,12 @@ class PhysicsSimulator:
             if physical:
                 assert start_pose is not None
                 timelines.append(self._timeline(robot, intervals, start_pose, omega))
-        collisions = self._collisions(timelines, omega)
-        return SimulationResult(tuple(vertices), total, cycle_time, tuple(collisions))
+        scene = self._scene(cell)
+        collisions = self._collisions(scene, timelines, omega)
+        faults = self._faults(scene, timelines, omega)
+        return SimulationResult(
+            tuple(vertices), total, cycle_time, tuple(collisions), tuple(faults)
+        )
 
     @staticmethod
     def _chosen_path(vertex: Vertex, label: str | None) -> Path:
@@ -511,7 +559,7 @@ class PhysicsSimulator:
         last = robot.vertices[-1]
         if robot.home is None and len(last.positions or []) > 1:
             assert last.positions is not None
-            return self.end_pose(last, last.positions[0].name)
+            return self.end_pose(robot, last, last.positions[0].name)
         return self.cycle_start_pose(robot)
 
     def _run_start_pose(self, cell: Cell, robot: Robot, rs: Any) -> Pose:
@@ -521,7 +569,7 @@ class PhysicsSimulator:
             return self.cycle_start_pose(robot)
         last = robot.vertices[-1]
         chosen = next((sv.position for sv in rs.vertices if sv.name == last.name), None)
-        return self.end_pose(last, chosen)
+        return self.end_pose(robot, last, chosen)
 
     # -- collisions ------------------------------------------------------------------------
 
@@ -534,7 +582,7 @@ class PhysicsSimulator:
     ) -> RobotTimeline:
         times = self._sample_times(omega)
         n = times.size
-        poses = np.full((n, N_JOINTS), np.nan)
+        poses = np.full((n, self.robot_model(robot).n_joints), np.nan)
         labels: list[tuple[str, Phase] | None] = [None] * n
         for interval in intervals:
             length = interval.end - interval.start
@@ -572,12 +620,57 @@ class PhysicsSimulator:
         final_labels: list[Hashable] = [label for label in labels]
         return RobotTimeline(placed, poses, final_labels)
 
-    def _collisions(self, timelines: list[RobotTimeline], omega: float) -> list[Collision]:
+    def _scene(self, cell: Cell) -> Scene | None:
+        """The coal scene of a cell with URDF robots or obstacles (``None``: capsules)."""
+        urdf = any(r.model is not None and r.model.urdf is not None for r in cell.robots)
+        if not urdf and not cell.obstacles:
+            return None
+        specs = [
+            ObstacleSpec(
+                ob.name,
+                (ob.box[0], ob.box[1], ob.box[2]) if ob.box is not None else None,
+                ob.mesh_path,
+                (ob.pose.x, ob.pose.y, ob.pose.z, ob.pose.roll, ob.pose.pitch, ob.pose.yaw),
+            )
+            for ob in cell.obstacles
+        ]
+        from robocell_cli.physics.urdf import UrdfError, UrdfUnavailable
+
+        try:
+            return Scene(specs, self.clearance_m)
+        except (UrdfUnavailable, UrdfError) as exc:
+            raise SimulatorError(f"physics: obstacles: {exc}") from None
+
+    def _faults(
+        self, scene: Scene | None, timelines: list[RobotTimeline], omega: float
+    ) -> list[PathFault]:
+        """Contacts of each robot with the obstacles and with itself (URDF robots)."""
+        if scene is None:
+            return []
+        times = self._sample_times(omega)
+        half = 0.5 * (omega / times.size)
+        out = []
+        for timeline in timelines:
+            for fault in scene.faults(timeline, times):
+                vertex, phase = _vertex_phase(fault.label)
+                start, end = fault.t_start - half, fault.t_end + half
+                if start < 0.0:
+                    start, end = start + omega, end + omega
+                out.append(PathFault(fault.robot, vertex, phase, fault.obstacle, start, end))
+        return out
+
+    def _collisions(
+        self, scene: Scene | None, timelines: list[RobotTimeline], omega: float
+    ) -> list[Collision]:
         if len(timelines) < 2:
             return []
         times = self._sample_times(omega)
         contacts = check_collisions(
-            timelines, times, cycle_time_s=omega, clearance_m=self.clearance_m
+            timelines,
+            times,
+            cycle_time_s=omega,
+            clearance_m=self.clearance_m,
+            distance=None if scene is None else scene.distance(),
         )
         half = 0.5 * (omega / times.size)
         out = []

@@ -681,6 +681,22 @@ def _loop(
             simulation=simulation,
             energy=replace(outcome.energy, simulated=simulation.energy),
         )
+        if simulation.faults:
+            # a robot touches an obstacle or itself: a fault of a path, no cut avoids it
+            history.append(
+                Iteration(
+                    objective,
+                    outcome.cycle_time,
+                    outcome.status.value,
+                    milp_objective,
+                    simulation.energy,
+                    outcome.solve.solve_seconds,
+                    len(simulation.collisions),
+                    0,
+                )
+            )
+            say(f"{objective} MILP: {len(simulation.faults)} path fault(s)")
+            return finished(outcome, StopReason.PATH_FAULT, resolutions)
         new: list[Resolution] = []
         replaced: set[Resolution] = set()
         for collision in simulation.collisions:

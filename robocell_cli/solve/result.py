@@ -48,6 +48,9 @@ class StopReason(StrEnum):
     bound, a gap), or the loop with collisions still found (as at the iteration limit)."""
     ROUND_LIMIT = "round limit"
     """Anytime solve: the search solved as many neighbourhoods as it was allowed."""
+    PATH_FAULT = "path fault"
+    """A robot touches an obstacle or itself on a path: no cut can avoid it, the path must
+    change (:class:`~robocell_cli.solve.simulator.PathFault`)."""
 
 
 def relative_gap(energy: float | None, bound: float | None) -> float | None:
@@ -270,6 +273,14 @@ class Result:
             return [msg]
         if not status.has_solution:
             return [f"the solver failed: {self.solve.message}"]
+        faults = self.simulation.faults if self.simulation else ()
+        if faults:
+            shown = "; ".join(f"{f.label()} on [{f.start:.6g}, {f.end:.6g}] s" for f in faults[:3])
+            more = f" and {len(faults) - 3} more" if len(faults) > 3 else ""
+            return [
+                f"{len(faults)} path fault(s), which no schedule can avoid: {shown}{more}; "
+                "change those paths (positions, via-points) or the obstacles"
+            ]
         if self.collisions:
             return [
                 f"{self.stop_reason}: {len(self.collisions)} collision(s) remain after "
@@ -336,6 +347,8 @@ class Result:
         doc["stopped"] = self.stop_reason.value
         doc["collisions"] = [asdict(c) for c in self.collisions]
         sim = self.simulation
+        if sim is not None and sim.faults:
+            doc["faults"] = [asdict(f) for f in sim.faults]
         doc["energy"]["simulated"] = _number(sim.energy) if sim else None
         doc["simulated_cycle_time"] = _number(sim.cycle_time) if sim else None
         return doc

@@ -76,6 +76,38 @@ class Collision:
 
 
 @dataclass(frozen=True)
+class PathFault:
+    """A robot touching a fixed obstacle, or itself, during [start, end] (s) of a phase.
+
+    A fault of the path (its poses), not of the schedule: no timing avoids it, so it is
+    never turned into a collision cut; the path (its positions, via-points) must change.
+
+    Attributes
+    ----------
+    robot
+        The robot.
+    vertex, phase
+        The phase during which it happens.
+    obstacle
+        The obstacle's name, or ``None`` for a self collision (two links of the robot).
+    start, end
+        Sample interval of the contact, s.
+    """
+
+    robot: str
+    vertex: str
+    phase: Phase
+    obstacle: str | None
+    start: float
+    end: float
+
+    def label(self) -> str:
+        """``A2:M x fence`` or ``A2:M x itself``."""
+        other = repr(self.obstacle) if self.obstacle is not None else "itself"
+        return f"{self.vertex}:{self.phase} x {other}"
+
+
+@dataclass(frozen=True)
 class SimulatedVertex:
     """What one vertex did when a schedule was run (s, J)."""
 
@@ -101,12 +133,15 @@ class SimulationResult:
         Time from the cycle's start to the end of its last phase, s.
     collisions
         Every collision found, merged over time.
+    faults
+        Every contact of a robot with an obstacle or with itself (:class:`PathFault`).
     """
 
     vertices: tuple[SimulatedVertex, ...]
     energy: float | None
     cycle_time: float
     collisions: tuple[Collision, ...]
+    faults: tuple[PathFault, ...] = ()
 
 
 @runtime_checkable

@@ -179,7 +179,9 @@ def test_loading_a_physics_cell_imports_no_numerics() -> None:
     assert "numpy" not in modules
     assert {m for m in modules if m.startswith("robocell_cli.physics")} == {
         "robocell_cli.physics",
+        "robocell_cli.physics.hardware",
         "robocell_cli.physics.robot_parameters",
+        "robocell_cli.physics.urdf_outline",
     }
 
 

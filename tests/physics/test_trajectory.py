@@ -190,7 +190,7 @@ def test_repeated_points_and_zero_motion() -> None:
         (100.5, [HOME], "speed_limit_pct must be within"),
         (50.0, [], "at least one via point"),
         (50.0, [(0.0, 0.0, 90.0, 0.0, 0.0, 0.0)], "A2 = 0 deg is outside its limits"),
-        (50.0, [(0.0, -90.0, 90.0)], "needs 6 joint positions"),
+        (50.0, [(0.0, -90.0, 90.0)], "3 joint positions; robot .* has 6 joints"),
     ],
 )
 def test_validation_errors(limit: float, points: list[tuple[float, ...]], message: str) -> None:

@@ -33,7 +33,6 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal
-from urllib.parse import unquote
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -42,6 +41,7 @@ from robocell_cli.physics.kinematics import axis_rotations
 from robocell_cli.physics.model import STANDARD_GRAVITY_M_S2
 from robocell_cli.physics.urdf import UrdfError, require
 from robocell_cli.physics.urdf.mass import LinkInertial, MassModel, apply_mass_model, read_inertial
+from robocell_cli.physics.urdf_outline import UrdfOutlineError, resolve_uri
 
 FloatArray = NDArray[np.float64]
 
@@ -94,29 +94,18 @@ def _link_reference(joint: ET.Element, tag: str) -> str:
 
 
 def resolve_mesh_uri(uri: str, urdf_file: Path, packages: Mapping[str, Path]) -> Path:
-    """The file a URDF mesh URI refers to.
-
-    ``package://name/rest`` resolves to ``packages[name] / rest``, ``file:///abs`` to the
-    absolute path, and any other path relative to the URDF's directory.
+    """The file a URDF mesh URI refers to (:func:`~robocell_cli.physics.urdf_outline.resolve_uri`,
+    the one rule; the cell format checks meshes with it too).
 
     Raises
     ------
     UrdfError
-        If the URI names a package that is not in ``packages``.
+        If the URI names a package that is not in ``packages``, or another scheme.
     """
-    if uri.startswith("package://"):
-        package, _, rest = uri[len("package://") :].partition("/")
-        if package not in packages:
-            known = ", ".join(sorted(packages)) or "(none)"
-            raise UrdfError(
-                f"{urdf_file}: mesh {uri!r}: package {package!r} is not among the packages "
-                f"given: {known}"
-            )
-        return Path(packages[package]) / rest
-    if uri.startswith("file://"):
-        return Path(unquote(uri[len("file://") :]))
-    path = Path(uri)
-    return path if path.is_absolute() else urdf_file.parent / path
+    try:
+        return resolve_uri(uri, urdf_file, packages)
+    except UrdfOutlineError as exc:
+        raise UrdfError(f"{urdf_file}: {exc}") from None
 
 
 def _resolve_collision_meshes(

@@ -47,7 +47,7 @@ def test_relative_mesh_path_resolves_against_the_urdf(tmp_path: Path) -> None:
 def test_package_not_given(kr210_export: Export) -> None:
     with pytest.raises(UrdfError, match=rf"package '{PACKAGE}' is not among the packages given"):
         load_arm(kr210_export.urdf_file, packages={"other": Path("/x"), "another": Path("/y")})
-    with pytest.raises(UrdfError, match="given: another, other"):
+    with pytest.raises(UrdfError, match=r"given \(another, other\)"):
         load_arm(kr210_export.urdf_file, packages={"other": Path("/x"), "another": Path("/y")})
 
 
