@@ -631,6 +631,11 @@ SPECS: dict[tuple[str, str], Run | Skip] = {
             ROOT / "tests/fixtures/bukata/minimal.xml", tmp / "fixture.xml"
         ),
     ),
+    ("README.md", "pip install -e '.[urdf]' && robocell optimise cells/urdf-two-arms.yaml"): Run(
+        script="robocell optimise cells/urdf-two-arms.yaml",
+        why="the extra is installed already (tests/simulators/test_urdf_robots.py skips "
+        "without it); installing into the test's environment is .ci/run's job",
+    ),
     ("docs/cell-format.md", "robocell validate cells/figure-2-1.yaml"): Run(
         verify=verify_shown_output
     ),

@@ -12,6 +12,7 @@ drives carry the whole gravity torque.
 from __future__ import annotations
 
 import math
+import warnings
 from typing import Any
 
 from robocell_cli.physics.hardware import PER_JOINT_DRIVE_FIELDS, DataSheetMass, Drives, UrdfSource
@@ -32,6 +33,11 @@ _SCALARS: dict[str, float] = {
     "payload_gyration_radius_m": 0.0,
 }
 """Drive scalars with their defaults (a preset's value replaces the default)."""
+
+
+class UrdfMassWarning(UserWarning):
+    """A URDF robot's link masses look like placeholders or are implausible for its payload
+    (say which mass model it uses; a data sheet's moving mass replaces them)."""
 
 
 def _per_joint(drives: Drives, name: str, n_joints: int, preset: Any) -> list[float] | None:
@@ -90,6 +96,11 @@ def urdf_robot_model(name: str, source: UrdfSource, drives: Drives) -> RobotMode
     )
     n = arm.n_joints
     preset = preset_spec(drives.preset) if drives.preset is not None else None
+    from robocell_cli.physics.urdf.mass import plausibility_warnings
+
+    rated = float(preset.payload_kg) if preset is not None else None
+    for message in plausibility_warnings(arm, rated_payload_kg=rated):
+        warnings.warn(f"robot {name!r}: {message}", UrdfMassWarning, stacklevel=2)
     values: dict[str, list[float]] = {}
     for field_name in PER_JOINT_DRIVE_FIELDS:
         column = _per_joint(drives, field_name, n, preset)

@@ -252,3 +252,60 @@ def test_paths_in_a_loaded_cell_are_absolute_so_it_validates_again() -> None:
     again = cell_from_dict(cell.model_dump(mode="json", by_alias=True, exclude_defaults=True))
     assert again == cell
     assert math.isfinite(PhysicsSimulator().measure(again, "L-pick", 100.0).duration)
+
+
+def test_placeholder_masses_are_warned_about_and_a_data_sheet_replaces_them(
+    tmp_path: Path,
+) -> None:
+    """2 kg on every link (a placeholder pattern) warns; a data sheet's moving mass split
+    by the preset's own link shares rescales masses and inertia tensors (centres of mass
+    kept) back to the exported preset's, so the measurement is the plain URDF's (1e-9
+    relative: rounding of the rescaling)."""
+    import re
+
+    from robocell_cli.physics.presets import preset
+    from robocell_cli.physics.urdf_robot import UrdfMassWarning
+
+    package = tmp_path / "robocell_kr210"
+    shutil.copytree(CELLS / "urdf" / "robocell_kr210", package)
+    urdf = package / "urdf" / "kr210-r2700.urdf"
+
+    def placeholder(match: re.Match[str]) -> str:
+        # 2 kg with the inertia tensor scaled alike: a consistent body a data sheet undoes
+        block, factor = match.group(0), 2.0 / float(match.group(1))
+        block = re.sub(r'<mass value="[^"]+"/>', '<mass value="2.0"/>', block)
+        return re.sub(
+            r'(i[xyz]{2})="([^"]+)"',
+            lambda m: f'{m.group(1)}="{float(m.group(2)) * factor!r}"',
+            block,
+        )
+
+    urdf.write_text(
+        re.sub(r'<inertial>.*?<mass value="([^"]+)"/>.*?</inertial>', placeholder, urdf.read_text())
+    )
+    data = _data()
+    for robot in data["robots"]:
+        robot["model"]["urdf"] = {"file": str(urdf), "packages": {"robocell_kr210": str(package)}}
+    with pytest.warns(UrdfMassWarning, match="same mass"):
+        PhysicsSimulator().robot_model(cell_from_dict(data).robots[0])
+    model = preset("kr210-r2700")
+    total = sum(link.mass_kg for link in model.links)
+    fractions = {link.name: link.mass_kg / total for link in model.links}
+    assert set(fractions) == {f"link{k}" for k in range(1, 7)}
+    for robot in data["robots"]:
+        robot["model"]["urdf"]["inertials"] = {
+            "total_moving_mass_kg": total,
+            "fractions": fractions,
+        }
+    rescaled = cell_from_dict(data)
+    sim = PhysicsSimulator()
+    from robocell_cli.physics.urdf.arm import UrdfArm
+
+    arm = sim.robot_model(rescaled.robots[0]).rigid_body
+    assert isinstance(arm, UrdfArm)
+    assert arm.moving_mass_kg == pytest.approx(total, rel=1e-12)
+    plain = cell_from_dict(_data())
+    for name in ("L-place", "U-pick"):
+        a, b = sim.measure(rescaled, name, 100.0), sim.measure(plain, name, 100.0)
+        assert a.energy == pytest.approx(b.energy, rel=1e-9)
+        assert a.power_after == pytest.approx(b.power_after, rel=1e-9)
