@@ -177,10 +177,10 @@ class RobotTimeline:
     labels: Sequence[Hashable]
 
     def poses_rad(self, times_s: FloatArray) -> FloatArray:
-        """``(T, 6)`` poses in rad at ``times_s``."""
+        """``(T, n)`` poses in rad at ``times_s``."""
         source = self.joints_deg
         values = source(times_s) if callable(source) else source
-        q = as_pose_array(values)
+        q = as_pose_array(values, self.robot.model.n_joints)
         if q.shape[0] != times_s.shape[0]:
             raise ValueError(
                 f"robot {self.robot.name!r}: {q.shape[0]} poses for {times_s.shape[0]} sample times"

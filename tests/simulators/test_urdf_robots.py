@@ -309,3 +309,148 @@ def test_placeholder_masses_are_warned_about_and_a_data_sheet_replaces_them(
         a, b = sim.measure(rescaled, name, 100.0), sim.measure(plain, name, 100.0)
         assert a.energy == pytest.approx(b.energy, rel=1e-9)
         assert a.power_after == pytest.approx(b.power_after, rel=1e-9)
+
+
+def _seven_axis_cell(directory: Path, drives: dict[str, Any]) -> dict[str, Any]:
+    from tests.physics.urdf.helpers import seven_axis_urdf
+
+    urdf = seven_axis_urdf(directory)
+    stretched = [0.0] * 7
+    lifted = [0.0, -30.0, 0.0, 0.0, 0.0, 0.0, 0.0]  # j2 (axis +y) pitched 30 deg up
+    seven = {"max_speed_deg_s": [120.0] * 7, **drives}
+    return {
+        "name": "seven-axis",
+        "robots": [
+            {
+                "name": "seven",
+                "model": {"urdf": {"file": str(urdf)}, "drives": seven},
+                "home": stretched,
+                "vertices": [
+                    {"name": "lift", "operations": [{"name": "up", "joints": lifted}]},
+                    {"name": "lower", "operations": [{"name": "down", "joints": stretched}]},
+                ],
+            }
+        ],
+    }
+
+
+_PER_JOINT_ZERO = {
+    name: [0.0] * 7
+    for name in (
+        "winding_resistance_ohm",
+        "rotor_inertia_kg_m2",
+        "viscous_friction_nm_s_per_rad",
+        "coulomb_friction_nm",
+    )
+}
+
+
+def test_a_seven_axis_arm_lifts_with_the_energy_of_its_potential(tmp_path: Path) -> None:
+    """A 7-joint URDF with lossless drives (no copper, friction, rotor, standby losses; all
+    braking energy returned): lifting the stretched arm by pitching j2 30 deg up takes
+    exactly the potential energy gained, dE = tau_2(stretched) * sin(-30 deg) (the hand
+    sum of m g x of the links outboard of j2, helpers.stretched_gravity_torque_nm), since
+    the kinetic energy is zero at both ends.  Tolerance 1e-4 relative: the trapezoid rule
+    over the 1-ms samples (its error is O(dt^2) of a smooth power)."""
+    from tests.physics.urdf.helpers import SEVEN_LINKS, stretched_gravity_torque_nm
+
+    drives = {
+        "max_acceleration_deg_s2": [200.0] * 7,
+        "max_jerk_deg_s3": [2000.0] * 7,
+        "gear_ratio": [100.0] * 7,
+        "torque_constant_nm_per_a": [1.0] * 7,
+        **_PER_JOINT_ZERO,
+        "standby_power_w": 0.0,
+        "regeneration_efficiency": 1.0,
+    }
+    cell = cell_from_dict(_seven_axis_cell(tmp_path, drives))
+    lift = PhysicsSimulator().measure(cell, "lift", 100.0)
+    torque = stretched_gravity_torque_nm([m for m, _ in SEVEN_LINKS], 9.80665)
+    expected = torque * math.sin(math.radians(-30.0))
+    assert expected > 0.0
+    assert lift.energy == pytest.approx(expected, rel=1e-4)
+    lower = PhysicsSimulator().measure(cell, "lower", 100.0)
+    assert lower.energy == pytest.approx(-expected, rel=1e-4)
+
+
+def test_a_seven_axis_cell_optimises_and_passes_the_checker(tmp_path: Path) -> None:
+    import robocell_cli as rc
+
+    drives = {
+        "max_acceleration_deg_s2": [200.0] * 7,
+        "max_jerk_deg_s3": [2000.0] * 7,
+        "gear_ratio": [100.0] * 7,
+        "torque_constant_nm_per_a": [0.5] * 7,
+        "winding_resistance_ohm": [1.0] * 7,
+        "rotor_inertia_kg_m2": [1e-4] * 7,
+        "viscous_friction_nm_s_per_rad": [0.5] * 7,
+        "coulomb_friction_nm": [1.0] * 7,
+        "standby_power_w": 150.0,
+    }
+    cell = cell_from_dict(_seven_axis_cell(tmp_path, drives))
+    fastest = rc.optimise(cell, rc.OptimiseOptions(objective="time"))
+    assert fastest.ok, fastest.failure_reasons()
+    assert fastest.cycle_time is not None
+    result = rc.optimise(cell, rc.OptimiseOptions(cycle=1.5 * fastest.cycle_time))
+    assert result.ok, result.failure_reasons()
+    assert result.schedule is not None
+    assert rc.check(cell, result.schedule).ok
+    assert result.energy.milp is not None and result.energy.milp > 0.0
+
+
+def test_a_pose_that_folds_the_arm_into_itself_is_a_path_fault() -> None:
+    """A3 folded back to 150 deg puts the forearm into the upper arm (the helper's collision
+    test): simulating it reports a fault of the robot with itself, not a collision."""
+    data = _data()
+    data["robots"] = data["robots"][:1]
+    data["links"] = []
+    vertex = data["robots"][0]["vertices"][1]
+    vertex["operations"][-1]["joints"] = [0.0, -90.0, 150.0, 0.0, 0.0, 0.0]
+    import robocell_cli as rc
+
+    run = rc.simulate(cell_from_dict(data), speed=100.0).result
+    assert run.collisions == ()
+    selves = [f for f in run.faults if f.obstacle is None]
+    assert selves and {f.vertex for f in selves} <= {"L-place", "L-home"}
+    assert all(f.label().endswith("x itself") for f in selves)
+
+
+def test_alternatives_of_a_urdf_robot_measure_as_the_built_in_ones(tmp_path: Path) -> None:
+    """cells/physics-two-positions.yaml with its KR 240 arms given as robocell's URDF export
+    (and the preset's drives): each alternative path measures what the preset measures
+    with its balancer off (durations 1e-12, energies 1e-9 relative), and the whole cell
+    optimises to a checked, collision-free schedule through the coal geometry."""
+    import robocell_cli as rc
+    from robocell_cli.physics.presets import preset
+    from robocell_cli.physics.urdf.export import write_urdf
+
+    urdf = write_urdf(preset("kr240-r2900"), tmp_path, package="kr240")
+    data: dict[str, Any] = yaml.safe_load(example("physics-two-positions").read_text())
+    as_urdf, as_preset = copy.deepcopy(data), copy.deepcopy(data)
+    for robot in as_urdf["robots"]:
+        payload = robot["model"]["payload"]
+        robot["model"] = {
+            "urdf": {"file": str(urdf), "packages": {"kr240": str(tmp_path / "kr240")}},
+            "drives": {"preset": "kr240-r2900"},
+            "payload": payload,
+        }
+    for robot in as_preset["robots"]:
+        robot["model"] = {
+            "parameters": {"preset": "kr240-r2900", "counterbalance_fraction": 0.0},
+            "payload": robot["model"]["payload"],
+        }
+    urdf_cell, preset_cell = cell_from_dict(as_urdf), cell_from_dict(as_preset)
+    sim = PhysicsSimulator()
+    measured = 0
+    for _, _, _, vertex in urdf_cell.iter_vertices():
+        for path in vertex.paths or []:
+            assert path.name is not None
+            a = sim.measure_path(urdf_cell, vertex.name, path.name, 100.0)
+            b = sim.measure_path(preset_cell, vertex.name, path.name, 100.0)
+            assert a.duration == pytest.approx(b.duration, rel=1e-12)
+            assert a.energy == pytest.approx(b.energy, rel=1e-9)
+            measured += 1
+    assert measured == 4
+    result = rc.optimise(urdf_cell, rc.OptimiseOptions(relax=10))
+    assert result.ok, result.failure_reasons()
+    assert result.schedule is not None and rc.check(urdf_cell, result.schedule).ok
