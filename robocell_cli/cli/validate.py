@@ -38,8 +38,24 @@ def summary(path: Path, cell: Cell) -> str:
         f"{plural(len(cell.links), 'link')}, {plural(len(cell.collision_zones), 'collision zone')}"
         f"; {cell.cycles} cycles"
         + (f", production cycle time {cell.cycle_time:g} s" if cell.cycle_time else "")
+        + (f", {plural(len(cell.obstacles), 'obstacle')}" if cell.obstacles else "")
         + "."
     )
+    for robot in cell.robots:
+        urdf = robot.model.urdf if robot.model is not None else None
+        if urdf is None:
+            continue
+        masses = (
+            "link masses from the URDF's inertials"
+            if urdf.inertials == "urdf"
+            else f"link masses from a data sheet ({urdf.inertials.total_moving_mass_kg:g} kg "
+            "moving)"
+        )
+        parts.append(
+            f"Robot {robot.name!r}: URDF {urdf.urdf_path.name}, "
+            f"{plural(len(urdf.joint_names), 'actuated joint')} "
+            f"({', '.join(urdf.joint_names)}), collision {urdf.collision}, {masses}."
+        )
     return " ".join(parts)
 
 

@@ -61,12 +61,19 @@ class Scene:
         Without the optional extra ``robocell[urdf]``.
     """
 
-    def __init__(self, obstacles: Sequence[ObstacleSpec], clearance_m: float) -> None:
+    def __init__(
+        self,
+        obstacles: Sequence[ObstacleSpec],
+        clearance_m: float,
+        *,
+        confirm_with_meshes: bool = False,
+    ) -> None:
         from robocell_cli.physics.urdf import require
         from robocell_cli.physics.urdf.collision import Obstacle
 
         require()
         self.clearance_m = clearance_m
+        self.confirm_with_meshes = confirm_with_meshes
         self.obstacles = tuple(
             Obstacle(
                 name=spec.name,
@@ -106,7 +113,12 @@ class Scene:
 
         def distance(a: PlacedRobot, q_a: FloatArray, b: PlacedRobot, q_b: FloatArray) -> Any:
             return pair_distances(
-                self.body(a), q_a, self.body(b), q_b, clearance_m=self.clearance_m
+                self.body(a),
+                q_a,
+                self.body(b),
+                q_b,
+                clearance_m=self.clearance_m,
+                confirm_with_meshes=self.confirm_with_meshes,
             )
 
         return distance
@@ -125,12 +137,18 @@ class Scene:
         found: list[Fault] = []
         if self.obstacles:
             distance, which = obstacle_distances(
-                body, q, self.obstacles, clearance_m=self.clearance_m
+                body,
+                q,
+                self.obstacles,
+                clearance_m=self.clearance_m,
+                confirm_with_meshes=self.confirm_with_meshes,
             )
             names = [self.obstacles[k].name if k >= 0 else None for k in which.tolist()]
             found += self._runs(robot.name, timeline.labels, times_s, distance, names)
         if isinstance(body, UrdfBody):
-            distance = self_distances(body, q, clearance_m=self.clearance_m)
+            distance = self_distances(
+                body, q, clearance_m=self.clearance_m, confirm_with_meshes=self.confirm_with_meshes
+            )
             found += self._runs(
                 robot.name, timeline.labels, times_s, distance, [None] * len(times_s)
             )

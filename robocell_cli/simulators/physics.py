@@ -36,7 +36,8 @@ own samples) and take no part in collision checks.
 
 Options (``robocell ... --simulator physics --sim-option KEY=VALUE``): ``controller``
 (``krc`` | ``default``), ``profile`` (``jerk_limited`` | ``trapezoidal``), ``dt`` (energy
-integration step, s), ``collision_dt`` (s) and ``clearance`` (m).
+integration step, s), ``collision_dt`` (s), ``clearance`` (m) and ``confirm_meshes``
+(``true`` | ``false``: confirm hull contacts with the exact meshes, URDF cells).
 """
 
 from __future__ import annotations
@@ -125,6 +126,9 @@ class PhysicsSimulator:
         Sampling step of collision checks, s.
     clearance_m
         Robots closer than this are in contact, m.
+    confirm_meshes
+        Confirm every contact of two collision hulls with the exact meshes (URDF robots
+        and mesh obstacles; 28-77 ms a sample pair, so only where the hulls touch).
     """
 
     name = "physics"
@@ -137,6 +141,7 @@ class PhysicsSimulator:
         dt_s: float = DEFAULT_DT_S,
         collision_dt_s: float = DEFAULT_COLLISION_DT_S,
         clearance_m: float = 0.0,
+        confirm_meshes: bool = False,
     ) -> None:
         if controller not in CONTROLLERS:
             raise SimulatorError(
@@ -156,6 +161,7 @@ class PhysicsSimulator:
         self.dt_s = dt_s
         self.collision_dt_s = collision_dt_s
         self.clearance_m = clearance_m
+        self.confirm_meshes = confirm_meshes
         self._replay = ReplaySimulator()
         self._models: dict[str, RobotModel] = {}
         self._results: dict[tuple[Any, ...], MotionResult] = {}
@@ -637,7 +643,7 @@ class PhysicsSimulator:
         from robocell_cli.physics.urdf import UrdfError, UrdfUnavailable
 
         try:
-            return Scene(specs, self.clearance_m)
+            return Scene(specs, self.clearance_m, confirm_with_meshes=self.confirm_meshes)
         except (UrdfUnavailable, UrdfError) as exc:
             raise SimulatorError(f"physics: obstacles: {exc}") from None
 
@@ -713,7 +719,7 @@ def _float_option(options: dict[str, str], key: str, default: float) -> float:
         ) from None
 
 
-OPTIONS = ("controller", "profile", "dt", "collision_dt", "clearance")
+OPTIONS = ("controller", "profile", "dt", "collision_dt", "clearance", "confirm_meshes")
 """Option keys the factory accepts."""
 
 
@@ -741,7 +747,15 @@ def factory(options: dict[str, str]) -> PhysicsSimulator:
         dt_s=_float_option(options, "dt", DEFAULT_DT_S),
         collision_dt_s=_float_option(options, "collision_dt", DEFAULT_COLLISION_DT_S),
         clearance_m=_float_option(options, "clearance", 0.0),
+        confirm_meshes=_bool_option(options, "confirm_meshes"),
     )
+
+
+def _bool_option(options: dict[str, str], key: str) -> bool:
+    value = options.get(key, "false").lower()
+    if value not in ("true", "false"):
+        raise SimulatorError(f"physics: {key} must be true or false, got {options[key]!r}")
+    return value == "true"
 
 
 def _measurement(vertex: str, speed: float, result: MotionResult) -> Measurement:

@@ -454,3 +454,34 @@ def test_alternatives_of_a_urdf_robot_measure_as_the_built_in_ones(tmp_path: Pat
     result = rc.optimise(urdf_cell, rc.OptimiseOptions(relax=10))
     assert result.ok, result.failure_reasons()
     assert result.schedule is not None and rc.check(urdf_cell, result.schedule).ok
+
+
+def test_confirming_with_the_meshes_keeps_contacts_of_convex_meshes(tmp_path: Path) -> None:
+    """The example's meshes are boxes, so their hulls are the meshes: confirming every hull
+    contact with the exact meshes (``confirm_meshes=true``) finds the same faults and
+    collisions, exactly; a value other than true/false is a clear error (exit 2)."""
+    data = _data()
+    data["obstacles"][0]["pose"]["z"] = 0.85  # the fixture in the way, as above
+    path = tmp_path / "blocked.yaml"
+    path.write_text(yaml.safe_dump(data))
+    docs = []
+    for extra in ([], ["-S", "confirm_meshes=true"]):
+        result = runner.invoke(app, ["simulate", str(path), "--cycle", "20", "--json", *extra])
+        assert result.exit_code == 0, result.output
+        docs.append(yaml.safe_load(result.stdout))
+    assert docs[0]["faults"] and docs[0]["faults"] == docs[1]["faults"]
+    assert docs[0]["collisions"] == docs[1]["collisions"]
+    bad = runner.invoke(app, ["simulate", str(path), "-S", "confirm_meshes=yes"])
+    assert bad.exit_code == 2
+    assert "confirm_meshes must be true or false" in bad.output
+
+
+def test_validate_says_which_urdf_and_mass_model_each_robot_uses() -> None:
+    result = runner.invoke(app, ["validate", str(CELL)])
+    assert result.exit_code == 0, result.output
+    text = " ".join(result.output.split())
+    assert "3 obstacles" in text
+    assert (
+        "Robot 'loader': URDF kr210-r2700.urdf, 6 actuated joints (A1, A2, A3, A4, A5, A6), "
+        "collision hulls, link masses from the URDF's inertials." in text
+    )
