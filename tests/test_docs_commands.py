@@ -349,6 +349,15 @@ def _wrote(tmp_path: Path, stem: str, count: int) -> None:
     assert len(written) == count, written
 
 
+def verify_anytime_experiment(
+    tmp_path: Path, done: subprocess.CompletedProcess[str], block: Block
+) -> None:
+    """docs/experiments.md, "Large cells": figure-2-1's energy runs proven, T's basis named."""
+    text = " ".join(done.stdout.split())
+    assert text.count("anytime, proven optimal") >= 3  # Tables 5.1, 5.2 (two rows), 5.4
+    assert "cycle time basis: figure-2-1: time optimum 12 s" in text
+
+
 def verify_baseline(tmp_path: Path, done: subprocess.CompletedProcess[str], block: Block) -> None:
     assert done.stdout.count("\n") > 0  # the first batch's table
     assert "regression" not in done.stdout + done.stderr
@@ -564,6 +573,20 @@ SPECS: dict[tuple[str, str], Run | Skip] = {
         "tests/cli/test_pareto.py runs pareto --anytime --plot on figure-2-1 against the "
         "exact sweep"
     ),
+    (
+        "docs/plots.md",
+        "robocell experiment gen/generated-R12-3.yaml --anytime --cycle 66.053413 "
+        "--time-limit 40 --plot docs/plots-12-robots.runs.png",
+    ): Skip(
+        why="the full-speed baseline, T and two 40-s anytime solves of the 12-robot cell "
+        "above, whose time limits bind (about 3 minutes; the picture differs from run to "
+        "run); tests/cli/test_experiment_anytime.py runs experiment --anytime --plot on "
+        "figure-2-1 against the exact experiment"
+    ),
+    (
+        "docs/experiments.md",
+        "robocell experiment cells/figure-2-1.yaml --anytime --time-limit 30",
+    ): Run(verify=verify_anytime_experiment),
     (
         "README.md",
         "python3 -m venv .venv && . .venv/bin/activate && pip install -e '.[dev]' "

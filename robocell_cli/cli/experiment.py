@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+from contextlib import nullcontext
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -15,10 +16,10 @@ from robocell_cli.cli.choices import (
     SimulatorName,
     SolverName,
     TimeBaseline,
-    TimeLimit,
 )
 from robocell_cli.cli.common import (
     JsonFlag,
+    ProgressLines,
     SimulatorOptions,
     StudyQuiet,
     check_outputs,
@@ -95,20 +96,61 @@ def experiment(
         typer.Option("--plot", help="Energy/cycle-time plot of the runs to FILE (.png/.svg)."),
     ] = None,
     solver: SolverName = DEFAULTS.solver,
-    time_limit: TimeLimit = DEFAULTS.time_limit,
+    time_limit: Annotated[
+        float | None,
+        typer.Option(
+            "--time-limit",
+            help="Time limit of each optimisation (its whole run), s; with --anytime of "
+            "each run (the full-speed baseline and T: of each of their MILPs), so a cell "
+            "takes a few times it.",
+        ),
+    ] = DEFAULTS.time_limit,
+    anytime: Annotated[
+        bool,
+        typer.Option(
+            "--anytime",
+            help="Solve each energy run with the anytime solve (as optimise --anytime: for "
+            "large cells; best schedule within --time-limit, with its proven bound and "
+            "gap; collisions from the declared zones, measured profiles). T is the time "
+            "optimum found within --time-limit (said whether proven), or the fastest "
+            "schedule at --cycle.",
+        ),
+    ] = False,
+    cycle: Annotated[
+        float | None,
+        typer.Option(
+            "--cycle",
+            help="With --anytime: T's cycle time, s, instead of the time optimum (e.g. the "
+            "cell's own cycle time); T is then the fastest schedule at it.",
+        ),
+    ] = None,
     quiet: StudyQuiet = False,
 ) -> None:
     """Run the thesis's protocol (baseline, T, T+E1, T+E2, relaxed) and print Tables 5.1-5.4."""
-    from robocell_cli.solve.options import check_relax
+    from robocell_cli.studies.experiment import ExperimentOptions
 
-    check_relax(relax)
+    # the values and their combinations, before any work (exit 2)
+    protocol = ExperimentOptions(
+        relax=relax,
+        estimator=energy == "measured+estimator",
+        baseline=baseline,
+        cycle=cycle,
+        optimise=OptimiseOptions(
+            method="anytime" if anytime else "loop",
+            solver=solver,
+            time_limit=time_limit,
+            # with --anytime the bound runs beside the search, as optimise --anytime does
+            threads=2 if anytime else DEFAULTS.threads,
+        ),
+    )
     from robocell_cli import api
     from robocell_cli.cell.load import load_cell
     from robocell_cli.io import check_output_files, write_files
+    from robocell_cli.milp.backends import quiet_native_noise
     from robocell_cli.studies.experiment import (
-        TABLE_COLUMNS,
         markdown_tables,
-        run_experiment,
+        run_protocol,
+        table_columns,
         tables,
     )
 
@@ -117,40 +159,29 @@ def experiment(
     if out_dir is not None:  # before any work: the directory, its files, the inputs
         check_output_files(out_dir, OUT_DIR_FILES, replace=True, inputs=cells, what="--out-dir")
     sim_options = parse_key_values(simulator_option, "--simulator-option")
-    options = OptimiseOptions(solver=solver, time_limit=time_limit)
+    lines = ProgressLines(quiet)
     results = []
     for path in cells:
         cell = load_cell(path)
         sim = api.make_simulator(cell, simulator, sim_options)
-        with reported_errors(file=path):
-            results.append(
-                run_experiment(
-                    cell,
-                    sim,
-                    relax,
-                    energy == "measured+estimator",
-                    options,
-                    baseline=baseline,
-                )
-            )
+
+        def say(line: str, name: str = cell.name) -> None:
+            lines(f"[{name}] {line}")
+
+        with reported_errors(file=path), quiet_native_noise() if anytime else nullcontext():
+            results.append(run_protocol(cell, sim, protocol, say if lines.shown else None))
     docs = [r.to_dict() for r in results]
     if plot is not None:
         from robocell_cli.output import plots
 
-        by_cell = {
-            r.cell: [
-                (label, run.cycle_time, run.simulated_energy)
-                for label, run in r.runs.items()
-                if run.cycle_time is not None and run.simulated_energy is not None
-            ]
-            for r in results
-        }
+        by_cell = {r.cell: r.plot_points() for r in results}
         plots.save(plots.runs(by_cell, energy="simulated energy"), plot)
     if out_dir is not None:
         files = {"experiment.json": json.dumps(docs, indent=2) + "\n"}
+        columns = table_columns("anytime" if anytime else "loop")
         for key in TABLE_KEYS:
             rows = [row for r in results for row in tables(r)[key]]
-            files[_table_file(key)] = _csv(TABLE_COLUMNS[key], rows)
+            files[_table_file(key)] = _csv(columns[key], rows)
         files["tables.md"] = markdown_tables(results)
         # all or nothing; existing files replaced, a symbolic link itself (never followed)
         write_files(out_dir, files, replace=True, inputs=cells, what="--out-dir")
@@ -167,6 +198,8 @@ def experiment(
     ):
         print_rows(title, [row for r in results for row in tables(r)[key]])
     for r in results:
+        if r.cycle_basis is not None:
+            stdout.print(f"cycle time basis: {r.cell}: {r.cycle_basis}", markup=False)
         if r.baseline:
             stdout.print(
                 f"T baseline: {r.cell}: {r.baseline['used']} ({r.baseline['why']})", markup=False

@@ -15,6 +15,15 @@ Protocol per cell (section 5.1):
 
 Energies are those the simulator reports ("real" in the thesis's tables), next to the
 MILP's own value.
+
+The anytime protocol (:class:`ExperimentOptions` with ``OptimiseOptions(method="anytime")``,
+``robocell experiment --anytime``) is for cells too large for the exact loop: each energy
+run is one anytime solve within the run's time limit, as ``robocell optimise --anytime``
+does (collisions from the declared zones, measured energy data), carrying its proven lower
+bound and gap (:class:`BoundedRun`); T is the loop's time optimisation with every declared
+zone up front within the same limit, or, at a ``cycle`` given (the cell's own, say), the
+fastest schedule at it.  ``ExperimentResult.cycle_basis`` says which, and whether the
+time optimum was proven.
 """
 
 from __future__ import annotations
@@ -22,21 +31,28 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field, replace
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Literal
 
 from robocell_cli import api
-from robocell_cli.cell.graph import Resolution, build_graph
+from robocell_cli.cell.graph import CellGraph, Resolution, build_graph
 from robocell_cli.cell.model import Cell
+from robocell_cli.errors import OptionsError
 from robocell_cli.milp.result import SolveStatus
 from robocell_cli.output.tables import markdown_records
 from robocell_cli.simulators.base import Simulator
 from robocell_cli.solve.loop import complete_measurements, interpolate_speeds
-from robocell_cli.solve.optimise import full_speed_baseline, optimise_time, relaxed
+from robocell_cli.solve.optimise import (
+    fastest_at_cycle,
+    full_speed_baseline,
+    optimise_time,
+    relaxed,
+)
 from robocell_cli.solve.options import (
     EnergyChoice,
     OptimiseOptions,
     TimeBaseline,
     check_cycle,
+    check_relax,
     check_sweep,
 )
 from robocell_cli.solve.result import Result, StopReason
@@ -45,6 +61,9 @@ if TYPE_CHECKING:
     from robocell_cli.solve.anytime import AnytimeOptions
 
 TIME_BASELINES: tuple[TimeBaseline, ...] = ("fastest-earliest", "solver-first")
+
+ProtocolMethod = Literal["loop", "anytime"]
+"""How the protocol solves: the exact loop, or anytime solves (the energy runs)."""
 
 
 @dataclass
@@ -67,6 +86,40 @@ class Run:
             return None
         return 100.0 * (self.milp_energy - self.simulated_energy) / self.simulated_energy
 
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready: the fields and :attr:`difference_pct`."""
+        return {**asdict(self), "difference_pct": self.difference_pct}
+
+
+@dataclass
+class BoundedRun(Run):
+    """An energy run of the anytime protocol: the best schedule of one anytime solve.
+
+    It is proven optimal only when ``status`` is ``proven optimal``; else ``status`` says
+    why the solve stopped (``time limit``, ...).  ``bound`` is the proven lower bound of
+    the MILP energy, J, and ``gap_pct`` (energy - bound) / energy in %; ``iterations`` is
+    1 (one solve, its best schedule simulated once) and ``solve_seconds`` the whole solve.
+    """
+
+    bound: float | None = None
+    gap_pct: float | None = None
+
+    @property
+    def solved(self) -> str:
+        """How far the run is proven: ``anytime, proven optimal``, ``anytime, gap 0.26 %``
+        (not proven optimal), ``anytime, no bound`` or ``anytime, no schedule``."""
+        if self.milp_energy is None:
+            return "anytime, no schedule"
+        if self.status == StopReason.PROVEN_OPTIMAL:
+            return "anytime, proven optimal"
+        if self.gap_pct is None:
+            return "anytime, no bound"
+        return f"anytime, gap {self.gap_pct:.3g} %"
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready: the fields, :attr:`difference_pct` and :attr:`solved`."""
+        return {**super().to_dict(), "solved": self.solved}
+
 
 @dataclass
 class ExperimentResult:
@@ -79,6 +132,11 @@ class ExperimentResult:
     baseline: dict[str, str] = field(default_factory=dict)
     """Which time-optimal schedule T is: ``requested`` and ``used`` (a :data:`TimeBaseline`)
     and ``why`` (how it was obtained, or why the requested one could not be used)."""
+    method: ProtocolMethod = "loop"
+    """``loop`` (the exact protocol) or ``anytime`` (its energy runs are :class:`BoundedRun`)."""
+    cycle_basis: str | None = None
+    """The anytime protocol: where T's cycle time came from (``time optimum 12 s``, a
+    cycle time given, or the best found within the limit, not proven the time optimum)."""
 
     def energy(self, label: str) -> float | None:
         """Simulated energy of a run, J."""
@@ -93,17 +151,108 @@ class ExperimentResult:
         return 100.0 * (b - a) / b
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready."""
-        return {
+        """JSON-ready (the anytime protocol's adds ``method`` and ``cycle_time_basis``)."""
+        doc = {
             "cell": self.cell,
             "relax_pct": self.relax_pct,
-            "runs": {
-                k: {**asdict(v), "difference_pct": v.difference_pct} for k, v in self.runs.items()
-            },
+            "runs": {k: v.to_dict() for k, v in self.runs.items()},
             "tables": tables(self),
             "notes": self.notes,
             "T_baseline": self.baseline,
         }
+        if self.method == "anytime":
+            doc["method"] = self.method
+            doc["cycle_time_basis"] = self.cycle_basis
+        return doc
+
+    def plot_points(self) -> list[tuple[str, float, float]]:
+        """The runs with a simulated energy as ``(label, cycle time s, energy J)``, for
+        :func:`robocell_cli.output.plots.runs`; an anytime run's label says how far it is
+        proven, on a second line (``E1\\n(anytime, gap 0.26 %)``)."""
+        return [
+            (label + (f"\n({run.solved})" if isinstance(run, BoundedRun) else ""), t, e)
+            for label, run in self.runs.items()
+            if (t := run.cycle_time) is not None and (e := run.simulated_energy) is not None
+        ]
+
+
+@dataclass(frozen=True, kw_only=True)
+class ExperimentOptions:
+    """How to run the protocol (keyword-only; validated on construction).
+
+    Attributes
+    ----------
+    relax
+        The relaxed cycle time, % longer than T's.
+    estimator
+        Also run E2, with the estimator's profiles (the exact protocol only).
+    baseline
+        Which time-optimal schedule is T (:data:`TimeBaseline`; the exact protocol's
+        choice: the anytime protocol takes ``fastest-earliest``).
+    cycle
+        The anytime protocol only: T's cycle time, s (e.g. the cell's own ``cycle_time``
+        when the time optimum of a large cell is out of reach); T is then the fastest
+        schedule at it, not a time optimum.
+    optimise
+        The options of every optimisation (solver, limits); ``method="anytime"`` runs the
+        anytime protocol, whose ``time_limit`` is each run's own.
+
+    Raises
+    ------
+    OptionsError
+        On a bad value or an option the chosen protocol would not use (refused, not
+        ignored).
+    """
+
+    relax: float = 15.0
+    estimator: bool = False
+    baseline: TimeBaseline = "fastest-earliest"
+    cycle: float | None = None
+    optimise: OptimiseOptions = field(default_factory=OptimiseOptions)
+
+    def __post_init__(self) -> None:
+        check_relax(self.relax)
+        if self.baseline not in TIME_BASELINES:
+            raise OptionsError(
+                f"{{baseline}} must be one of {', '.join(TIME_BASELINES)}, "
+                f"got {OptionsError.literal(repr(self.baseline))}",
+                "baseline",
+            )
+        if self.cycle is not None:
+            check_cycle(self.cycle)
+        if self.optimise.method == "loop":
+            if self.cycle is not None:
+                raise OptionsError(
+                    "{cycle} applies to the anytime protocol only: the exact protocol's T "
+                    "is the loop's time optimum",
+                    "cycle",
+                )
+            return
+        if self.estimator:
+            raise OptionsError(
+                "the anytime protocol uses the measured energy data: E2 ({energy} "
+                "measured+estimator) does not apply to it",
+                "energy",
+            )
+        if self.baseline != "fastest-earliest":
+            raise OptionsError(
+                "{baseline} solver-first does not apply to the anytime protocol: its T is "
+                "the fastest-earliest schedule (at the time optimum if proven, or at the "
+                "cycle time given)",
+                "baseline",
+            )
+
+    @property
+    def anytime(self) -> bool:
+        """Whether the energy runs are anytime solves."""
+        return self.optimise.method == "anytime"
+
+
+def _bound_and_gap(result: Result) -> tuple[float | None, float | None]:
+    """An anytime result's proven lower bound (J) and gap (%), or ``None`` for each unknown."""
+    bound = result.solve.bound if math.isfinite(result.solve.bound) else None
+    milp = result.energy.milp
+    return bound, None if bound is None or not milp else 100.0 * (milp - bound) / milp
 
 
 def _record(label: str, result: Result) -> Run:
@@ -126,6 +275,9 @@ def run_experiment(
     estimator: bool = False,
     options: OptimiseOptions | None = None,
     baseline: TimeBaseline = "fastest-earliest",
+    *,
+    cycle: float | None = None,
+    progress: Callable[[str], None] | None = None,
 ) -> ExperimentResult:
     """Run the chapter-5 protocol on ``cell`` (see the module docstring).
 
@@ -133,33 +285,50 @@ def run_experiment(
     cuts; default :class:`OptimiseOptions` ``()``) and ``simulator``; E1 uses the measured
     profiles, E2 (with ``estimator``) the estimated ones.  ``baseline`` picks the
     time-optimal schedule reported as T (:data:`TimeBaseline`); it changes T's energy
-    (and the decreases against it), never the cycle time the energy runs use.
+    (and the decreases against it), never the cycle time the energy runs use.  With
+    ``options.method == "anytime"`` the anytime protocol runs (:func:`run_protocol`), at
+    ``cycle`` s if given; ``progress`` is called with a line after each of its runs.
+
+    Raises
+    ------
+    OptionsError
+        On a bad value or combination (:class:`ExperimentOptions`); an unknown
+        ``baseline`` is a ``ValueError`` (of which ``OptionsError`` is one).
     """
     if baseline not in TIME_BASELINES:
         raise ValueError(f"baseline must be one of {', '.join(TIME_BASELINES)}, got {baseline!r}")
-    options = options or OptimiseOptions()
+    protocol = ExperimentOptions(
+        relax=relax,
+        estimator=estimator,
+        baseline=baseline,
+        cycle=cycle,
+        optimise=options or OptimiseOptions(),
+    )
+    return run_protocol(cell, simulator, protocol, progress)
+
+
+def run_protocol(
+    cell: Cell,
+    simulator: Simulator,
+    protocol: ExperimentOptions,
+    progress: Callable[[str], None] | None = None,
+) -> ExperimentResult:
+    """The chapter-5 protocol on ``cell`` as ``protocol`` says: the exact one, or the
+    anytime one (``protocol.anytime``; ``progress`` gets a line after each of its runs).
+
+    Raises
+    ------
+    EnergyDataError, SimulatorError, BackendError
+        As :func:`robocell_cli.optimise`.
+    """
+    if protocol.anytime:
+        return _anytime_protocol(cell, simulator, protocol, progress or (lambda _line: None))
+    relax, estimator, baseline = protocol.relax, protocol.estimator, protocol.baseline
+    options = protocol.optimise
     result = ExperimentResult(cell.name, relax)
     cell = complete_measurements(cell, simulator)
     graph = build_graph(cell)
-
-    full = full_speed_baseline(graph, options.solver, options.solve_options)
-    if full.schedule is not None:
-        sim = simulator.run(cell, interpolate_speeds(cell, full.schedule))
-        result.runs["full_speed"] = Run(
-            "full speed, collisions ignored",
-            sim.cycle_time,
-            full.status.value,
-            full.energy.evaluated,
-            sim.energy,
-            len(sim.collisions),
-            1,
-            full.solve.solve_seconds,
-        )
-    else:
-        result.notes.append(
-            f"full-speed baseline: {full.status.value} (every movement "
-            "at its fastest cannot satisfy the cell's constraints)"
-        )
+    _full_speed_run(result, cell, graph, simulator, options)
 
     timed = api.optimise(
         cell,
@@ -194,6 +363,176 @@ def run_experiment(
             )
             result.runs[label] = _record(label, looped)
     return result
+
+
+def _full_speed_run(
+    result: ExperimentResult,
+    cell: Cell,
+    graph: CellGraph,
+    simulator: Simulator,
+    options: OptimiseOptions,
+) -> None:
+    """The baseline, every movement at full speed with collisions ignored, into ``result``
+    (its run ``full_speed``, or a note why there is none)."""
+    full = full_speed_baseline(graph, options.solver, options.solve_options)
+    if full.schedule is not None:
+        sim = simulator.run(cell, interpolate_speeds(cell, full.schedule))
+        result.runs["full_speed"] = Run(
+            "full speed, collisions ignored",
+            sim.cycle_time,
+            full.status.value,
+            full.energy.evaluated,
+            sim.energy,
+            len(sim.collisions),
+            1,
+            full.solve.solve_seconds,
+        )
+    else:
+        result.notes.append(
+            f"full-speed baseline: {full.status.value} (every movement "
+            "at its fastest cannot satisfy the cell's constraints)"
+        )
+
+
+def _anytime_protocol(
+    cell: Cell,
+    simulator: Simulator,
+    protocol: ExperimentOptions,
+    say: Callable[[str], None],
+) -> ExperimentResult:
+    """The protocol with anytime energy runs (see the module docstring): full speed, T
+    (:func:`_anytime_t`), then E1 at T's cycle time and at it relaxed, each one anytime
+    solve within ``protocol.optimise.time_limit`` (with its ``threads``: 2 runs the bound
+    beside the search).  The exact MILPs of the full-speed baseline and T run on one
+    solver thread, as the loop's do by default (deterministic where no limit binds)."""
+    options = protocol.optimise
+    result = ExperimentResult(cell.name, protocol.relax, method="anytime")
+    cell = complete_measurements(cell, simulator)
+    graph = build_graph(cell)
+    _full_speed_run(result, cell, graph, simulator, replace(options, threads=1))
+    full = result.runs.get("full_speed")
+    if full is not None and full.status != SolveStatus.OPTIMAL:
+        result.notes.append(
+            f"full speed: the shortest cycle at full speed not proven within the limit "
+            f"({full.status}; the best found, {full.cycle_time:.6g} s, is reported)"
+        )
+    say(
+        "full speed: "
+        + ("none" if full is None else f"cycle {full.cycle_time:.6g} s, {full.status}")
+    )
+    omega = _anytime_t(result, cell, graph, simulator, protocol)
+    if omega is None:
+        return result
+    say(f"T: cycle {omega:.6g} s, {result.runs['T'].status}; basis: {result.cycle_basis}")
+    result.notes.append(
+        "E2 (estimated profiles): not run, the anytime solve uses the measured energy data"
+    )
+    energy = replace(options, objective="energy", relax=None, energy="measured")
+    for label, cycle in (("E1", omega), ("E1_relaxed", relaxed(omega, protocol.relax))):
+        solved = api.optimise(cell, replace(energy, cycle=cycle), simulator=simulator)
+        run = _record(label, solved)
+        bound, gap = _bound_and_gap(solved)
+        bounded = BoundedRun(
+            **{**asdict(run), "iterations": 1, "solve_seconds": solved.solve.solve_seconds},
+            bound=bound if run.milp_energy is not None else None,
+            gap_pct=gap if run.milp_energy is not None else None,
+        )
+        result.runs[label] = bounded
+        energy_text = "" if bounded.milp_energy is None else f", {bounded.milp_energy:,.1f} J"
+        say(f"{label}: cycle {cycle:.6g} s, {bounded.status}{energy_text} ({bounded.solved})")
+    return result
+
+
+def _anytime_t(
+    result: ExperimentResult,
+    cell: Cell,
+    graph: CellGraph,
+    simulator: Simulator,
+    protocol: ExperimentOptions,
+) -> float | None:
+    """T of the anytime protocol into ``result`` (run, baseline, cycle basis); its cycle
+    time, or ``None`` (with a note) when there is none to optimise the energy at.
+
+    At a given cycle time T is the fastest schedule there (every declared zone kept);
+    else the loop's time optimisation with every declared zone up front, within the time
+    limit, fastest-earliest only when proven optimal.
+    """
+    options = replace(protocol.optimise, threads=1)
+    cycle = protocol.cycle
+    requested = protocol.baseline
+    if cycle is not None:
+        own = cell.cycle_time is not None and abs(cell.cycle_time - cycle) <= 1e-9 * cycle
+        result.cycle_basis = f"given, {cycle:.6g} s" + (" (the cell's cycle time)" if own else "")
+        fastest = fastest_at_cycle(
+            graph, cycle, graph.collision_zones, options.solver, options.solve_options
+        )
+        if fastest.schedule is None:
+            result.notes.append(f"no schedule at the cycle time given: {fastest.status.value}")
+            return None
+        sim = simulator.run(cell, interpolate_speeds(cell, fastest.schedule))
+        result.runs["T"] = Run(
+            "fastest schedule at the cycle time given",
+            cycle,
+            fastest.status.value,
+            fastest.energy.milp,
+            sim.energy,
+            len(sim.collisions),
+            1,
+            fastest.solve.solve_seconds,
+        )
+        if fastest.status == SolveStatus.OPTIMAL:
+            result.baseline = {
+                "requested": requested,
+                "used": "fastest-earliest",
+                "why": f"the fastest movements and earliest starts at the cycle time given "
+                f"({cycle:.6g} s), every declared zone kept; not a time optimum",
+            }
+        else:
+            result.baseline = {
+                "requested": requested,
+                "used": "solver-first",
+                "why": f"the solver's best schedule at the cycle time given ({cycle:.6g} s), "
+                "not proven the fastest within the limit; not a time optimum",
+            }
+        return cycle
+    timed = api.optimise(
+        cell,
+        replace(
+            options, method="loop", seed=0, objective="time", cycle=None, relax=None, cuts="all"
+        ),
+        simulator=simulator,
+    )
+    result.runs["T"] = _record("time optimum", timed)
+    omega = timed.cycle_time
+    if timed.stop_reason != StopReason.COLLISION_FREE or omega is None:
+        advice = (
+            ""
+            if cell.cycle_time is None
+            else f"; give a cycle time (the cell's own is {cell.cycle_time:.6g} s)"
+        )
+        result.notes.append(f"time optimisation ended: {timed.stop_reason}{advice}")
+        return None
+    if timed.status == SolveStatus.OPTIMAL:
+        result.cycle_basis = f"time optimum {omega:.6g} s"
+        result.baseline = {
+            "requested": requested,
+            "used": "fastest-earliest",
+            "why": "the loop's collision-free time optimum (every declared zone up front), "
+            "re-solved at its cycle time for the fastest movements and earliest starts",
+        }
+        return omega
+    bound = timed.solve.bound
+    lower = f" (lower bound {1.0 / bound:.6g} s)" if math.isfinite(bound) and bound > 0 else ""
+    result.cycle_basis = (
+        f"best cycle time found within the limit, {omega:.6g} s, not proven the time optimum{lower}"
+    )
+    result.baseline = {
+        "requested": requested,
+        "used": "solver-first",
+        "why": "the time MILP's best schedule within the limit (not proven optimal, so "
+        "without the fastest-earliest re-solve); collision-free in simulation",
+    }
+    return omega
 
 
 def _solver_first_baseline(
@@ -267,18 +606,46 @@ TABLE_COLUMNS: dict[str, tuple[str, ...]] = {
 }
 """The columns of each of the thesis's Tables 5.1-5.4 (a table without rows still has them)."""
 
+ANYTIME_COLUMNS: dict[str, tuple[str, ...]] = {
+    "5.1": ("T+E1_bound_kJ", "T+E1_gap_pct", "T+E1_solved", "cycle_basis"),
+    "5.2": ("bound_kJ", "gap_pct", "solved"),
+    "5.3": ("bound_kJ", "gap_pct", "solved"),
+    "5.4": ("bound_J", "gap_pct", "solved"),
+}
+"""The columns the anytime protocol adds to each table, after :data:`TABLE_COLUMNS`'s: the
+energy run's proven lower bound, its gap (%) and how far it is proven
+(:attr:`BoundedRun.solved`); Table 5.1 also T's cycle time basis."""
+
+
+def table_columns(method: ProtocolMethod = "loop") -> dict[str, tuple[str, ...]]:
+    """The columns of each table of a protocol run by ``method``."""
+    if method == "loop":
+        return TABLE_COLUMNS
+    return {key: (*columns, *ANYTIME_COLUMNS[key]) for key, columns in TABLE_COLUMNS.items()}
+
 
 def _row(table: str, *values: Any) -> dict[str, Any]:
     return dict(zip(TABLE_COLUMNS[table], values, strict=True))
 
 
+def _bounds(table: str, run: Run | None, scale: float) -> dict[str, Any]:
+    """The anytime columns of ``table`` for energy run ``run`` (bound divided by ``scale``):
+    the first three of :data:`ANYTIME_COLUMNS`' (``None`` without a bounded run)."""
+    bounded = run if isinstance(run, BoundedRun) else None
+    bound = None if bounded is None or bounded.bound is None else bounded.bound / scale
+    values = (bound, None, None) if bounded is None else (bound, bounded.gap_pct, bounded.solved)
+    return dict(zip(ANYTIME_COLUMNS[table][:3], values, strict=True))
+
+
 def tables(result: ExperimentResult) -> dict[str, list[dict[str, Any]]]:
     """Rows shaped like the thesis's Tables 5.1-5.4 (energies in kJ, shares in %), keyed by
-    :data:`TABLE_COLUMNS`."""
+    :func:`table_columns` of ``result.method`` (the anytime protocol's rows also carry each
+    energy run's bound, gap and how far it is proven)."""
 
     def kj(energy: float | None) -> float | None:
         return None if energy is None else energy / 1000.0
 
+    anytime = result.method == "anytime"
     t = result.runs.get("T")
     omega = t.cycle_time if t else None
     table_1 = [
@@ -294,6 +661,9 @@ def tables(result: ExperimentResult) -> dict[str, list[dict[str, Any]]]:
             result.decrease_pct("E2", "T"),
         )
     ]
+    if anytime:
+        table_1[0].update(_bounds("5.1", result.runs.get("E1"), 1000.0))
+        table_1[0]["cycle_basis"] = result.cycle_basis
     quality: dict[str, list[dict[str, Any]]] = {"5.2": [], "5.3": []}
     for table, labels in (("5.2", ("E1", "E1_relaxed")), ("5.3", ("E2", "E2_relaxed"))):
         for label in labels:
@@ -310,6 +680,8 @@ def tables(result: ExperimentResult) -> dict[str, list[dict[str, Any]]]:
                     run.difference_pct,
                 )
             )
+            if anytime:
+                quality[table][-1].update(_bounds(table, run, 1000.0))
     table_4 = []
     for kind, label, ref in (("controller", "E1_relaxed", "E1"), ("estimator", "E2_relaxed", "E2")):
         run = result.runs.get(label)
@@ -325,6 +697,8 @@ def tables(result: ExperimentResult) -> dict[str, list[dict[str, Any]]]:
                 result.decrease_pct(label, ref),
             )
         )
+        if anytime:
+            table_4[-1].update(_bounds("5.4", run, 1.0))
     return {"5.1": table_1, "5.2": quality["5.2"], "5.3": quality["5.3"], "5.4": table_4}
 
 
@@ -472,9 +846,8 @@ def _anytime_point(cycle: float, run: api.AnytimeRun) -> AnytimeParetoPoint:
         return AnytimeParetoPoint(
             cycle, status, None, None, failure=outcome.failure or f"stopped: {outcome.stopped}"
         )
-    bound = result.solve.bound if math.isfinite(result.solve.bound) else None
+    bound, gap = _bound_and_gap(result)
     milp = result.energy.milp
-    gap = None if bound is None or not milp else 100.0 * (milp - bound) / milp
     simulation = run.simulation
     return AnytimeParetoPoint(
         cycle,

@@ -143,7 +143,8 @@ def runs(
     Returns
     -------
     matplotlib.figure.Figure
-        One panel per cell (at most three a row), titled with the cell's name.
+        One panel per cell (at most three a row), titled with the cell's name; the
+        figure's title names the energy (and the cell, when there is one).
 
     Raises
     ------
@@ -155,8 +156,10 @@ def runs(
         raise ValueError("no runs to plot")
     ncols = min(3, len(named))
     nrows = math.ceil(len(named) / ncols)
+    # one panel: wide enough for a title naming the cell and for labels beside the markers
+    width = 4.2 * ncols if len(named) > 1 else 7.0
     with style():
-        fig = Figure(figsize=(4.2 * ncols, 0.8 + 3.2 * nrows), layout="constrained")
+        fig = Figure(figsize=(width, 0.8 + 3.2 * nrows), layout="constrained")
         axes = fig.subplots(nrows, ncols, squeeze=False)
         for n, (name, points) in enumerate(named.items()):
             ax: Axes = axes[n // ncols][n % ncols]
@@ -165,12 +168,18 @@ def runs(
                 ax.plot(
                     [t], [e], color=BLUE, marker="o", markersize=5, label=tag("run", name, label)
                 )
+            ts = [t for _, t, _ in points]
+            middle = 0.5 * (min(ts) + max(ts))
             for labels, (t, e) in _coinciding(points):
+                # right of the panel's middle a label sits left of its marker, so it stays
+                # inside the axes
+                left = max(ts) > min(ts) and t > middle
                 ax.annotate(
                     ", ".join(labels),
                     (t, e),
                     textcoords="offset points",
-                    xytext=(4, 3),
+                    xytext=(-4, 3) if left else (4, 3),
+                    ha="right" if left else "left",
                     fontsize=7,
                     label=tag("run-label", name, *labels),
                 )
@@ -179,5 +188,7 @@ def runs(
             ax.set_title(name, fontsize=9)
         for n in range(len(named), nrows * ncols):
             axes[n // ncols][n % ncols].remove()
-        fig.suptitle(f"{energy} of every run against its cycle time")
+        # one cell: its name in the title too (the panel's title repeats it)
+        named_cell = f"{next(iter(named))}: " if len(named) == 1 else ""
+        fig.suptitle(f"{named_cell}{energy} of every run against its cycle time")
     return fig
