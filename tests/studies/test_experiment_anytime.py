@@ -170,3 +170,43 @@ def test_a_run_without_a_proven_optimum_is_labelled_with_its_gap() -> None:
         ("E1\n(anytime, gap 0.26 %)", 60.0, 61300.0),
         ("E1_relaxed\n(anytime, proven optimal)", 60.0, 60010.0),
     ]
+
+
+def test_runs_picture_of_one_cell_names_it_and_keeps_labels_apart() -> None:
+    """The 12-robot runs of docs/plots.md (values of the run that drew it): the title
+    names the cell and the energy, the axes their units, and no two labels overlap or
+    leave the axes."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    from robocell_cli.output import plots
+
+    common = dict(collisions=0, iterations=1, solve_seconds=40.0)
+    runs: dict[str, Run] = {
+        "full_speed": Run("full speed", 50.40, "optimal", 105230.0, 105230.0, **common),  # type: ignore[arg-type]
+        "T": Run("fastest", 66.05, "feasible", None, 115030.0, **common),  # type: ignore[arg-type]
+        "E1": BoundedRun("E1", 66.05, "time limit", 61234.0, 61250.0, **common,  # type: ignore[arg-type]
+                         bound=61073.0, gap_pct=0.26),
+        "E1_relaxed": BoundedRun("E1_relaxed", 75.96, "time limit", 64460.0, 64483.0,
+                                 **common, bound=64351.0, gap_pct=0.171),  # type: ignore[arg-type]
+    }  # fmt: skip
+    result = ExperimentResult("generated-R12-3", 15.0, runs=runs, method="anytime")
+    fig = plots.runs({result.cell: result.plot_points()}, energy="simulated energy")
+    assert fig.get_suptitle() == (
+        "generated-R12-3: simulated energy of every run against its cycle time"
+    )
+    (ax,) = fig.axes
+    assert (ax.get_xlabel(), ax.get_ylabel()) == ("cycle time (s)", "simulated energy (J)")
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    renderer = canvas.get_renderer()
+    texts = {t.get_text(): t.get_window_extent(renderer) for t in ax.texts}
+    assert set(texts) == {
+        "full_speed", "T", "E1\n(anytime, gap 0.26 %)", "E1_relaxed\n(anytime, gap 0.171 %)"
+    }  # fmt: skip
+    inside = ax.get_window_extent(renderer)
+    boxes = list(texts.values())
+    for n, box in enumerate(boxes):
+        assert inside.x0 <= box.x0 and box.x1 <= inside.x1
+        assert inside.y0 <= box.y0 and box.y1 <= inside.y1
+        for other in boxes[n + 1 :]:
+            assert not box.overlaps(other)
