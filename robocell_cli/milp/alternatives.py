@@ -10,80 +10,25 @@ w_ji = sum of y_it over the paths t of i leaving j (j immediately precedes i).
 from __future__ import annotations
 
 import itertools
-from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass, field
+from collections.abc import Mapping, Sequence
 
 from robocell_cli.cell.graph import (
     CellGraph,
-    Choice,
-    Resolution,
     RobotCycle,
-    canonical_cuts,
     compatible_position_pairs,
 )
 from robocell_cli.milp.constraints import IdleOptionLike, TangentCut
 from robocell_cli.milp.model import Expr, LinearModel, Var, total
 from robocell_cli.milp.variables import (
+    ChoiceVariables,
     Frame,
     ScheduleVariables,
-    add_order_variable,
-    resolution_parts,
 )
-
-
-@dataclass
-class ChoiceVariables:
-    """Selection variables; a vertex with one position or path has the constant 1."""
-
-    position: dict[tuple[int, int], Expr] = field(default_factory=dict)
-    """(vertex, position) -> x_iq."""
-    path: dict[tuple[int, int], Expr] = field(default_factory=dict)
-    """(vertex, path) -> y_it."""
-    binaries: dict[tuple[str, int, int], Var] = field(default_factory=dict)
-    """The binary behind each non-constant selection, by (kind, vertex, index)."""
-    idle: dict[tuple[int, int, str], tuple[Var, Var]] = field(default_factory=dict)
-    """(vertex, position, mode) -> (pick binary, time in the mode), energy MILP."""
-    base_mode: dict[tuple[int, int], str] = field(default_factory=dict)
-    """(vertex, position) -> the idle mode used when no binary picks another (A13)."""
-
-    def selected(self, index: int, choice: Choice) -> Expr:
-        """The selection expression of a zone side's alternative (1 for none)."""
-        if not choice:
-            return Expr.of(1.0)
-        kind, k = choice
-        table = self.position if kind == "position" else self.path
-        return table[(index, k)]
 
 
 def alternative_robots(graph: CellGraph) -> list[RobotCycle]:
     """The robots that choose positions, paths or their order."""
     return [r for r in graph.robots if r.alternative]
-
-
-def _select(
-    model: LinearModel, xs: ChoiceVariables, kind: str, index: int, count: int, tag: str
-) -> list[Expr]:
-    if count == 1:
-        return [Expr.of(1.0)]
-    out = []
-    for k in range(count):
-        var = model.add_var(f"{kind}[{tag},{k}]", 0.0, 1.0, integer=True)
-        xs.binaries[(kind, index, k)] = var
-        out.append(Expr.of(var))
-    return out
-
-
-def add_choice_variables(model: LinearModel, graph: CellGraph) -> ChoiceVariables:
-    """x_iq in {0, 1} per position and y_it in {0, 1} per path of alternative robots."""
-    xs = ChoiceVariables()
-    for robot in alternative_robots(graph):
-        for i in robot.vertices:
-            v = graph.vertices[i]
-            for q, e in enumerate(_select(model, xs, "position", i, len(v.positions), v.name)):
-                xs.position[(i, q)] = e
-            for t, e in enumerate(_select(model, xs, "path", i, len(v.paths), v.name)):
-                xs.path[(i, t)] = e
-    return xs
 
 
 def successions(
@@ -467,67 +412,3 @@ def compatible_positions(model: LinearModel, graph: CellGraph, choices: ChoiceVa
             model.add_le(
                 f"compatible[{vb.name},{q}->{va.name}]", choices.position[(b, q)], partners
             )
-
-
-def _phase_length_bound(graph: CellGraph, index: int, phase: str, omega: float) -> float:
-    """Longest a phase can last, s: the prior wait's cycle, the longest path, the stay."""
-    v = graph.vertices[index]
-    if phase == "N":
-        return omega if v.prior_wait else 0.0
-    if phase == "M":
-        return min(omega, v.dm_max)
-    if v.is_dummy or v.max_stay is None:
-        return omega
-    return min(omega, v.max_stay)
-
-
-def _resolution_big_m(graph: CellGraph, frame: Frame, res: Resolution, generic: float) -> float:
-    """M of one conditional resolution (A17).
-
-    In free cycles x_k is an integer, and the best x_k leaves each side short by at most
-    half the two phases' lengths plus eps, so ``M = (L_i + L_j)/2 + eps`` (L a phase's
-    longest length) suffices; anchored cycles (x_k binary) and the time MILP use
-    ``generic``, omega + eps.
-    """
-    if graph.anchored or frame.omega is None:
-        return generic
-    omega = frame.omega
-    half = _phase_length_bound(graph, res.first, res.first_phase, omega)
-    half += _phase_length_bound(graph, res.second, res.second_phase, omega)
-    return min(generic, half / 2.0 + graph.safety_gap)
-
-
-def conditional_resolutions(
-    model: LinearModel,
-    graph: CellGraph,
-    xs: ScheduleVariables,
-    choices: ChoiceVariables,
-    frame: Frame,
-    resolutions: Iterable[Resolution],
-    big_m: float,
-) -> None:
-    """Collision resolutions that bind only when both sides' alternatives are chosen.
-
-    (A17) ``b_i + eps <= a_j + x_k*omega + M*r`` and ``b_j + eps <= a_i + (1 - x_k)*omega + M*r``
-    with ``r = 2 - c_i - c_j`` (c the selection of a side's position or path, 1 for a side
-    without one) and ``M = omega + eps`` (in the time MILP omega = 1 and eps its largest
-    transformed value), in free cycles of the energy MILP ``(L_i + L_j)/2 + eps``.
-    [a, b] is a side's phase, or the part of it in a fractional cut's window (docs/model.md
-    FC1-FC3), which is no longer than the phase, so the same M holds.
-    """
-    eps = graph.safety_gap
-    for res in canonical_cuts(resolutions):
-        order = add_order_variable(model, graph, xs, res)
-        (a_i, b_i), (a_j, b_j) = resolution_parts(xs, res)
-        off = Expr.of(2.0) - choices.selected(res.first, res.first_choice)
-        off = off - choices.selected(res.second, res.second_choice)
-        tag = graph.describe(res)
-        slack = off * _resolution_big_m(graph, frame, res, big_m)
-        model.add_le(
-            f"collision_first[{tag}]", b_i + frame.seconds(eps), a_j + frame.cycles(order) + slack
-        )
-        model.add_le(
-            f"collision_second[{tag}]",
-            b_j + frame.seconds(eps),
-            a_i + frame.cycles(1 - order) + slack,
-        )

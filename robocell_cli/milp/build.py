@@ -80,18 +80,13 @@ def _common_constraints(
     c.dummy_starts(model, graph, xs, frame)
     c.links(model, graph, xs, frame)
     c.stay_limits(model, graph, xs, frame)
-    resolutions = tuple(resolutions)
-    plain = [r for r in resolutions if not r.first_choice and not r.second_choice]
-    c.collision_resolutions(model, graph, xs, frame, plain)
+    c.collision_resolutions(model, graph, xs, frame, resolutions, collision_big_m)
     if graph.has_alternatives:
-        choices = alt.add_choice_variables(model, graph)
-        xs.choices = choices
+        choices = xs.choices
         alt.selection_rules(model, graph, choices)
         alt.chosen_order(model, graph, xs, choices, frame)
         alt.subtour_cuts(model, graph, choices)
         alt.compatible_positions(model, graph, choices)
-        conditional = [r for r in resolutions if r.first_choice or r.second_choice]
-        alt.conditional_resolutions(model, graph, xs, choices, frame, conditional, collision_big_m)
 
 
 def _collision_big_m(period: float, gap: float) -> float:
@@ -112,7 +107,7 @@ def build_time_milp(graph: CellGraph, resolutions: Iterable[Resolution] = ()) ->
     tau_upper = model.variables[tau.index].ub
     big_m = _collision_big_m(1.0, graph.safety_gap * tau_upper)
     _common_constraints(model, graph, xs, frame, resolutions, big_m)
-    if xs.choices is not None:
+    if graph.has_alternatives:
         alt.time_path_durations(model, graph, xs, xs.choices, tau, tau_upper)
     time_objective(model, tau)
     return BuiltModel("time", model, xs, frame, resolutions)
@@ -166,7 +161,7 @@ def _energy_milp(
     c.energy_tangents(model, graph, xs, cuts)
     idle_energy = c.idle_mode_choice(model, graph, xs, frame, idle)
     wait_energy = {}
-    if xs.choices is not None:
+    if graph.has_alternatives:
         alt.energy_paths(model, graph, xs, xs.choices, path_cuts)
         wait_energy = alt.waiting_energy(model, graph, xs, xs.choices, frame, position_idle)
     energy_objective(model, graph, xs, powers, idle_energy, wait_energy)

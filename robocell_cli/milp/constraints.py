@@ -170,6 +170,7 @@ def collision_resolutions(
     xs: ScheduleVariables,
     frame: Frame,
     resolutions: Iterable[Resolution],
+    big_m: float,
 ) -> None:
     """The two phases of each resolution do not overlap, cyclically, with gap epsilon.
 
@@ -182,20 +183,62 @@ def collision_resolutions(
     other (anchored cycles).  In free-phase cycles starts span several cycles, so x_k is an
     integer shift wide enough for any two of them, which keeps the disjunction exact.
 
+    A side may name an alternative (a position or path, Bukata et al.): the rows then bind
+    only when both sides' alternatives are chosen, (A17) ``+ M*r`` on both right-hand sides
+    with ``r = 2 - c_i - c_j`` (c a side's selection, the constant 1 for a side without one,
+    so r = 0 and the thesis's rows above are exactly what a plain side gets) and ``M`` from
+    :func:`resolution_big_m` (``big_m``, omega + eps, unless free cycles allow less).
+
     A fractional cut (beyond the thesis, docs/model.md eq. FC1-FC3) narrows a side to the
     part of its phase in which the robots touched, ``[a + f_lo*(b - a), a + f_hi*(b - a)]``;
     the same two inequalities then keep those parts apart (the whole phase is
-    ``f = (0, 1)``, the rule above unchanged).
+    ``f = (0, 1)``, the rule above unchanged), and the same M holds for the shorter part.
     """
     eps = graph.safety_gap
+    choices = xs.choices
     for res in canonical_cuts(resolutions):
         order = add_order_variable(model, graph, xs, res)
         (a_i, b_i), (a_j, b_j) = resolution_parts(xs, res)
+        off = Expr.of(2.0) - choices.selected(res.first, res.first_choice)
+        off = off - choices.selected(res.second, res.second_choice)
+        slack = off * resolution_big_m(graph, frame, res, big_m) if off.terms else Expr()
         tag = graph.describe(res)
-        model.add_le(f"collision_first[{tag}]", b_i + frame.seconds(eps), a_j + frame.cycles(order))
         model.add_le(
-            f"collision_second[{tag}]", b_j + frame.seconds(eps), a_i + frame.cycles(1 - order)
+            f"collision_first[{tag}]", b_i + frame.seconds(eps), a_j + frame.cycles(order) + slack
         )
+        model.add_le(
+            f"collision_second[{tag}]",
+            b_j + frame.seconds(eps),
+            a_i + frame.cycles(1 - order) + slack,
+        )
+
+
+def _phase_length_bound(graph: CellGraph, index: int, phase: str, omega: float) -> float:
+    """Longest a phase can last, s: the prior wait's cycle, the longest path, the stay."""
+    v = graph.vertices[index]
+    if phase == "N":
+        return omega if v.prior_wait else 0.0
+    if phase == "M":
+        return min(omega, v.dm_max)
+    if v.is_dummy or v.max_stay is None:
+        return omega
+    return min(omega, v.max_stay)
+
+
+def resolution_big_m(graph: CellGraph, frame: Frame, res: Resolution, generic: float) -> float:
+    """M of one conditional resolution (A17).
+
+    In free cycles x_k is an integer, and the best x_k leaves each side short by at most
+    half the two phases' lengths plus eps, so ``M = (L_i + L_j)/2 + eps`` (L a phase's
+    longest length) suffices; anchored cycles (x_k binary) and the time MILP use
+    ``generic``, omega + eps.
+    """
+    if graph.anchored or frame.omega is None:
+        return generic
+    omega = frame.omega
+    half = _phase_length_bound(graph, res.first, res.first_phase, omega)
+    half += _phase_length_bound(graph, res.second, res.second_phase, omega)
+    return min(generic, half / 2.0 + graph.safety_gap)
 
 
 def energy_tangents(

@@ -10,9 +10,8 @@ written once for both models.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
 
-from robocell_cli.cell.graph import WHOLE_PHASE, CellGraph, Resolution, Window
+from robocell_cli.cell.graph import WHOLE_PHASE, CellGraph, Choice, Resolution, Window
 from robocell_cli.cell.model import Phase
 from robocell_cli.milp.model import Expr, ExprLike, LinearModel, Var
 
@@ -87,9 +86,59 @@ class ScheduleVariables:
     """x_k per collision resolution (binary anchored; integer shift in free cycles)."""
     idle: dict[tuple[int, str], tuple[Var, Var]] = field(default_factory=dict)
     """(vertex, idle mode) -> (pick binary, time in the mode) where modes exist."""
-    choices: Any = None
-    """:class:`~robocell_cli.milp.alternatives.ChoiceVariables` when a robot has
-    alternatives, else ``None``."""
+    choices: ChoiceVariables = field(default_factory=lambda: ChoiceVariables())
+    """The selections of positions and paths (empty tables for a cell without
+    alternatives), created with the other variables."""
+
+
+@dataclass
+class ChoiceVariables:
+    """Selection variables; a vertex with one position or path has the constant 1."""
+
+    position: dict[tuple[int, int], Expr] = field(default_factory=dict)
+    """(vertex, position) -> x_iq."""
+    path: dict[tuple[int, int], Expr] = field(default_factory=dict)
+    """(vertex, path) -> y_it."""
+    binaries: dict[tuple[str, int, int], Var] = field(default_factory=dict)
+    """The binary behind each non-constant selection, by (kind, vertex, index)."""
+    idle: dict[tuple[int, int, str], tuple[Var, Var]] = field(default_factory=dict)
+    """(vertex, position, mode) -> (pick binary, time in the mode), energy MILP."""
+    base_mode: dict[tuple[int, int], str] = field(default_factory=dict)
+    """(vertex, position) -> the idle mode used when no binary picks another (A13)."""
+
+    def selected(self, index: int, choice: Choice) -> Expr:
+        """The selection expression of a zone side's alternative (1 for none)."""
+        if not choice:
+            return Expr.of(1.0)
+        kind, k = choice
+        table = self.position if kind == "position" else self.path
+        return table[(index, k)]
+
+
+def _select(
+    model: LinearModel, xs: ChoiceVariables, kind: str, index: int, count: int, tag: str
+) -> list[Expr]:
+    if count == 1:
+        return [Expr.of(1.0)]
+    out = []
+    for k in range(count):
+        var = model.add_var(f"{kind}[{tag},{k}]", 0.0, 1.0, integer=True)
+        xs.binaries[(kind, index, k)] = var
+        out.append(Expr.of(var))
+    return out
+
+
+def add_choice_variables(model: LinearModel, graph: CellGraph) -> ChoiceVariables:
+    """x_iq in {0, 1} per position and y_it in {0, 1} per path of alternative robots."""
+    xs = ChoiceVariables()
+    for robot in (r for r in graph.robots if r.alternative):
+        for i in robot.vertices:
+            v = graph.vertices[i]
+            for q, e in enumerate(_select(model, xs, "position", i, len(v.positions), v.name)):
+                xs.position[(i, q)] = e
+            for t, e in enumerate(_select(model, xs, "path", i, len(v.paths), v.name)):
+                xs.path[(i, t)] = e
+    return xs
 
 
 def add_schedule_variables(
@@ -129,7 +178,8 @@ def add_schedule_variables(
                 energy=energy,
             )
         )
-    return ScheduleVariables(out, {})
+    # the selections come with the schedule's variables, before any order variable
+    return ScheduleVariables(out, {}, choices=add_choice_variables(model, graph))
 
 
 def add_order_variable(

@@ -230,7 +230,7 @@ def fastest_at_cycle(
     built = build_time_milp(graph, resolutions)
     tau = 1.0 / cycle_time
     model = fastest_model(built, tau, tau)
-    binaries = built.variables.choices.binaries if built.variables.choices is not None else {}
+    binaries = built.variables.choices.binaries
     for key, value in (choices or {}).items():
         if key in binaries:
             k = binaries[key].index

@@ -266,7 +266,7 @@ class _Construction(_Search):
         # the schedule's alternatives, by the master's names (as the time MILP's); the time
         # MILP's own values stay as they are for the solves after this one
         values = self.time_values
-        if choices is not None and master.built.variables.choices is not None:
+        if choices is not None and self.graph.has_alternatives:
             values = {
                 model.variables[var.index].name: choices[key]
                 for key, var in master.built.variables.choices.binaries.items()
@@ -275,9 +275,7 @@ class _Construction(_Search):
         bounds: dict[int, tuple[float, float]] = {}
         alternatives = master.built.variables.choices
         # the alternatives' idle modes at their base mode (A13), like the motors-on picks
-        base_picks = (
-            {pick.index for pick, _ in alternatives.idle.values()} if alternatives else set()
-        )
+        base_picks = {pick.index for pick, _ in alternatives.idle.values()}
         for k in master.integers:
             name = model.variables[k].name
             if k in master.zone_of:
@@ -324,7 +322,7 @@ class _Construction(_Search):
         self.state.raise_bound(result.bound, "relaxation without zones")
         relaxed = read_schedule(built, self.graph, result, self.energy_data())
         self.relaxed_energy = {r.name: r.energy for r in relaxed.robots}
-        if built.variables.choices is None:
+        if not self.graph.has_alternatives:
             return None
         return {
             key: float(round(result.values[var.index]))
@@ -365,9 +363,7 @@ class _Construction(_Search):
         master = self.master
         assert master is not None
         free = set(master.zone_of) | set(master.idle_pick)
-        alternatives = master.built.variables.choices
-        if alternatives is not None:
-            free.update(pick.index for pick, _ in alternatives.idle.values())
+        free.update(pick.index for pick, _ in master.built.variables.choices.idle.values())
         schedule = read_schedule(master.built, master.graph, result, master.energy)
         better, _ = self.solve_neighbourhood(
             list(result.values),

@@ -133,8 +133,6 @@ class _RunBase:
         master = self.master
         assert master is not None
         choices = master.built.variables.choices
-        if choices is None:
-            return False
         for vertex, choice in ((res.first, res.first_choice), (res.second, res.second_choice)):
             if not choice:
                 continue
