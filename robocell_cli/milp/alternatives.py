@@ -17,8 +17,8 @@ from robocell_cli.cell.graph import (
     RobotCycle,
     compatible_position_pairs,
 )
-from robocell_cli.milp.constraints import IdleOptionLike, TangentCut
-from robocell_cli.milp.model import Expr, LinearModel, Var, total
+from robocell_cli.milp.constraints import IdleOptionLike, successions
+from robocell_cli.milp.model import Expr, LinearModel, total
 from robocell_cli.milp.variables import (
     ChoiceVariables,
     Frame,
@@ -29,18 +29,6 @@ from robocell_cli.milp.variables import (
 def alternative_robots(graph: CellGraph) -> list[RobotCycle]:
     """The robots that choose positions, paths or their order."""
     return [r for r in graph.robots if r.alternative]
-
-
-def successions(
-    graph: CellGraph, robot: RobotCycle, choices: ChoiceVariables
-) -> dict[tuple[int, int], Expr]:
-    """w_ji = sum_{t in paths(i), tail(t) = j} y_it for each allowed succession (j, i)."""
-    out: dict[tuple[int, int], Expr] = {}
-    for i in robot.vertices:
-        for p in graph.vertices[i].paths:
-            key = (p.tail, i)
-            out[key] = out.get(key, Expr()) + choices.path[(i, p.index)]
-    return out
 
 
 def selection_rules(model: LinearModel, graph: CellGraph, choices: ChoiceVariables) -> None:
@@ -94,82 +82,6 @@ def selection_rules(model: LinearModel, graph: CellGraph, choices: ChoiceVariabl
                     )
 
 
-def _shortest_stay(graph: CellGraph, index: int) -> float:
-    """The least time a vertex takes, s: its fastest path plus its minimal post-wait."""
-    v = graph.vertices[index]
-    fastest = min((p.dm_min for p in v.paths), default=v.dm_min)
-    return fastest + (0.0 if v.is_entity else v.dw_min)
-
-
-def chosen_order(
-    model: LinearModel,
-    graph: CellGraph,
-    xs: ScheduleVariables,
-    choices: ChoiceVariables,
-    frame: Frame,
-) -> None:
-    """The robot's cycle follows the chosen successions, without gaps (replaces 3.2/3.28).
-
-    With d the robot's dummy, c its closing (last) vertex, ``F_j = S_j + Dm_j + Dw_j + Dc_j``
-    and, in s (``tau*`` in the time MILP), ``after_j`` = c's shortest stay for j != c (c comes
-    later; 0 for c) and ``before_i`` = 0 if i may follow c, else the shortest stay of its
-    possible predecessors:
-
-    (A6) ``F_j <= S_i - Dn_i + (Omega - after_j - before_i)*(1 - w_ji)`` for every allowed
-    succession (j, i) with j != c;
-    (A7) ``F_c = S_d + Omega`` (the closing edge, h = 1);
-    (A8) ``Dw_d + sum_i (Dn_i + Dm_i + Dw_i + Dc_i) = Omega``: the phases fill the cycle, so
-    every chosen (A6) holds with equality;
-    (A9) ``S_d + Dw_d + before_i <= S_i - Dn_i`` and ``F_i <= S_d + Omega - after_i``:
-    every vertex lies in its robot's cycle.  (A9) makes the big-M of (A6) valid and is
-    itself the succession from c (the dummy, whose W phase comes first, stands for c).
-    Time grows along chosen successions (dm_min > 0), so no sub-cycle can be chosen.
-    """
-    for robot in alternative_robots(graph):
-        d = xs.vertices[robot.dummy]
-        closing = robot.vertices[-1]
-        name = robot.name
-        after = {i: 0.0 if i == closing else _shortest_stay(graph, closing) for i in robot.vertices}
-        before = {}
-        for i in robot.vertices:
-            tails = {p.tail for p in graph.vertices[i].paths}
-            before[i] = 0.0 if closing in tails else min(_shortest_stay(graph, j) for j in tails)
-        durations = Expr.of(d.post_wait)
-        for i in robot.vertices:
-            x = xs.vertices[i]
-            durations = durations + x.prior_wait + x.movement + x.post_wait
-            durations = durations + x.complementary_wait
-            vn = graph.vertices[i].name
-            model.add_le(
-                f"in_cycle_start[{vn}]",
-                d.start + d.post_wait + frame.seconds(before[i]),
-                x.start - x.prior_wait,
-            )
-            model.add_le(
-                f"in_cycle_end[{vn}]",
-                x.finish + frame.seconds(after[i]),
-                d.start + frame.cycles(1),
-            )
-        model.add_eq(f"cycle_filled[{name}]", durations, frame.cycles(1))
-        model.add_eq(f"closing[{name}]", xs.vertices[closing].finish, d.start + frame.cycles(1))
-        for (j, i), w in successions(graph, robot, choices).items():
-            if j == closing:
-                continue  # (A9)
-            head = xs.vertices[i]
-            unchosen = Expr.of(1.0) - w
-            # (Omega - after_j - before_i)*(1 - w) is linear only at a fixed omega (energy
-            # MILP); the time MILP keeps Omega*(1 - w), its tau*(after + before) not a constant
-            if frame.omega is not None:
-                big_m = unchosen * max(0.0, frame.omega - after[j] - before[i])
-            else:
-                big_m = frame.cycles(unchosen)
-            model.add_le(
-                f"succession[{graph.vertices[j].name}->{graph.vertices[i].name}]",
-                xs.vertices[j].finish,
-                head.start - head.prior_wait + big_m,
-            )
-
-
 SUBTOUR_CUT_SIZE = 3
 """Largest vertex subset whose subtour-elimination inequality (A18) is added up front."""
 
@@ -197,76 +109,6 @@ def subtour_cuts(model: LinearModel, graph: CellGraph, choices: ChoiceVariables)
                     continue
                 names = ",".join(graph.vertices[k].name for k in subset)
                 model.add_le(f"subtour[{names}]", total(w[a] for a in arcs), float(size - 1))
-
-
-def time_path_durations(
-    model: LinearModel,
-    graph: CellGraph,
-    xs: ScheduleVariables,
-    choices: ChoiceVariables,
-    tau: Var,
-    tau_upper: float,
-) -> None:
-    """Duration bounds of the chosen path in the time MILP (transformed domain).
-
-    (A10) ``Dm_i >= tau*dm_min_t - tau_max*dm_min_t*(1 - y_it)`` and
-    ``Dm_i <= tau*dm_max_t + (1 - y_it)`` (Dm_i <= 1 in transformed units): exact for the
-    chosen path, void for the others.  The envelope bounds (3.5) stay as well.
-    """
-    for robot in alternative_robots(graph):
-        for i in robot.vertices:
-            v = graph.vertices[i]
-            if len(v.paths) == 1:
-                continue  # (3.5) with the envelope is this path's own bound
-            dm = xs.vertices[i].movement
-            for p in v.paths:
-                y = choices.path[(i, p.index)]
-                model.add_le(
-                    f"path_min[{v.name},{p.index}]",
-                    tau * p.dm_min - (Expr.of(1.0) - y) * (tau_upper * p.dm_min),
-                    dm,
-                )
-                model.add_le(
-                    f"path_max[{v.name},{p.index}]",
-                    dm,
-                    tau * p.dm_max + (Expr.of(1.0) - y),
-                )
-
-
-def energy_paths(
-    model: LinearModel,
-    graph: CellGraph,
-    xs: ScheduleVariables,
-    choices: ChoiceVariables,
-    path_cuts: Mapping[tuple[int, int], Sequence[TangentCut]],
-) -> None:
-    """Disaggregated (convex-hull) durations and energies of the chosen path (energy MILP).
-
-    (A11) ``dm_i = sum_t dm_it`` with ``dm_min_t*y_it <= dm_it <= dm_max_t*y_it``;
-    (A12) ``E_it >= slope_tk*dm_it + offset_tk*y_it`` for every tangent k of path t, and
-    ``E_i = sum_t E_it``.  The relaxation of each vertex's choice is its convex hull
-    (the perspective of every tangent), far tighter than a big-M per tangent.
-    """
-    for robot in alternative_robots(graph):
-        for i in robot.vertices:
-            v = graph.vertices[i]
-            x = xs.vertices[i]
-            assert x.energy is not None
-            parts: list[Expr] = []
-            energies: list[Expr] = []
-            for p in v.paths:
-                y = choices.path[(i, p.index)]
-                tag = f"{v.name},{p.index}"
-                dm = model.add_var(f"path_movement[{tag}]", 0.0, p.dm_max)
-                e = model.add_var(f"path_energy[{tag}]", 0.0, energy=True)
-                model.add_le(f"path_dm_min[{tag}]", y * p.dm_min, dm)
-                model.add_le(f"path_dm_max[{tag}]", dm, y * p.dm_max)
-                for k, cut in enumerate(path_cuts[(i, p.index)]):
-                    model.add_le(f"path_tangent[{tag},{k}]", dm * cut.slope + y * cut.offset, e)
-                parts.append(Expr.of(dm))
-                energies.append(Expr.of(e))
-            model.add_eq(f"path_split[{v.name}]", x.movement, total(parts))
-            model.add_eq(f"path_energy_sum[{v.name}]", x.energy, total(energies))
 
 
 def waiting_energy(

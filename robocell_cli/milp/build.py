@@ -84,7 +84,6 @@ def _common_constraints(
     if graph.has_alternatives:
         choices = xs.choices
         alt.selection_rules(model, graph, choices)
-        alt.chosen_order(model, graph, xs, choices, frame)
         alt.subtour_cuts(model, graph, choices)
         alt.compatible_positions(model, graph, choices)
 
@@ -107,8 +106,6 @@ def build_time_milp(graph: CellGraph, resolutions: Iterable[Resolution] = ()) ->
     tau_upper = model.variables[tau.index].ub
     big_m = _collision_big_m(1.0, graph.safety_gap * tau_upper)
     _common_constraints(model, graph, xs, frame, resolutions, big_m)
-    if graph.has_alternatives:
-        alt.time_path_durations(model, graph, xs, xs.choices, tau, tau_upper)
     time_objective(model, tau)
     return BuiltModel("time", model, xs, frame, resolutions)
 
@@ -158,11 +155,10 @@ def _energy_milp(
     resolutions = tuple(resolutions)
     big_m = _collision_big_m(omega, graph.safety_gap)
     _common_constraints(model, graph, xs, frame, resolutions, big_m)
-    c.energy_tangents(model, graph, xs, cuts)
+    c.energy_tangents(model, graph, xs, cuts, path_cuts)
     idle_energy = c.idle_mode_choice(model, graph, xs, frame, idle)
     wait_energy = {}
     if graph.has_alternatives:
-        alt.energy_paths(model, graph, xs, xs.choices, path_cuts)
         wait_energy = alt.waiting_energy(model, graph, xs, xs.choices, frame, position_idle)
     energy_objective(model, graph, xs, powers, idle_energy, wait_energy)
     return BuiltModel("energy", model, xs, frame, resolutions)

@@ -10,9 +10,10 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping, Sequence
 from typing import Protocol
 
-from robocell_cli.cell.graph import CellGraph, GraphLink, Resolution, canonical_cuts
-from robocell_cli.milp.model import Expr, LinearModel
+from robocell_cli.cell.graph import CellGraph, GraphLink, Resolution, RobotCycle, canonical_cuts
+from robocell_cli.milp.model import Expr, LinearModel, total
 from robocell_cli.milp.variables import (
+    ChoiceVariables,
     Frame,
     ScheduleVariables,
     VertexVariables,
@@ -32,36 +33,151 @@ class TangentCut(Protocol):
 
 
 def robot_chains(model: LinearModel, graph: CellGraph, xs: ScheduleVariables, frame: Frame) -> None:
-    """Consecutive vertices of a robot follow each other without gaps.
+    """Each robot's vertices follow each other without gaps, in its order or the chosen one.
 
-    (3.2)/(3.28): ``s_i + dm_i + dw_i + dc_i = s_j - dn_j + h_ij*omega`` for every edge;
-    from a dummy, whose movement and complementary wait are fixed at 0, the same equation is
-    (3.4)/(3.30) ``s_i + dw_i = s_j - dn_j``, which covers (3.3)/(3.29) with ``dw_i = 0``.
-    The closing edge (h = 1) returns to the robot's dummy one cycle later.
+    A robot with a fixed order (the thesis's): (3.2)/(3.28) ``s_i + dm_i + dw_i + dc_i =
+    s_j - dn_j + h_ij*omega`` for every edge; from a dummy, whose movement and complementary
+    wait are fixed at 0, the same equation is (3.4)/(3.30) ``s_i + dw_i = s_j - dn_j``,
+    which covers (3.3)/(3.29) with ``dw_i = 0``.  The closing edge (h = 1) returns to the
+    robot's dummy one cycle later.  A robot that chooses its order (alternative paths from
+    several predecessors, Bukata et al.) follows its chosen successions instead,
+    (A6)-(A9) (:func:`_chosen_order`).
     """
-    alternative = {r.index for r in graph.robots if r.alternative}
-    for edge in graph.edges:
-        if graph.vertices[edge.tail].robot in alternative:
-            continue  # its order is chosen: alternatives.chosen_order
-        tail, head = xs.vertices[edge.tail], xs.vertices[edge.head]
-        model.add_eq(
-            f"chain[{graph.vertices[edge.tail].name}->{graph.vertices[edge.head].name}]",
-            tail.finish,
-            head.start - head.prior_wait + frame.cycles(edge.height),
+    for robot in graph.robots:
+        if robot.alternative:
+            _chosen_order(model, graph, xs, robot, frame)
+            continue
+        for edge in graph.edges:
+            if graph.vertices[edge.tail].robot != robot.index:
+                continue
+            tail, head = xs.vertices[edge.tail], xs.vertices[edge.head]
+            model.add_eq(
+                f"chain[{graph.vertices[edge.tail].name}->{graph.vertices[edge.head].name}]",
+                tail.finish,
+                head.start - head.prior_wait + frame.cycles(edge.height),
+            )
+
+
+def _shortest_stay(graph: CellGraph, index: int) -> float:
+    """The least time a vertex takes, s: its fastest path plus its minimal post-wait."""
+    v = graph.vertices[index]
+    fastest = min((p.dm_min for p in v.paths), default=v.dm_min)
+    return fastest + (0.0 if v.is_entity else v.dw_min)
+
+
+def _chosen_order(
+    model: LinearModel,
+    graph: CellGraph,
+    xs: ScheduleVariables,
+    robot: RobotCycle,
+    frame: Frame,
+) -> None:
+    """The robot's cycle follows the chosen successions, without gaps.
+
+    With d the robot's dummy, c its closing (last) vertex, ``F_j = S_j + Dm_j + Dw_j + Dc_j``
+    and, in s (``tau*`` in the time MILP), ``after_j`` = c's shortest stay for j != c (c comes
+    later; 0 for c) and ``before_i`` = 0 if i may follow c, else the shortest stay of its
+    possible predecessors:
+
+    (A6) ``F_j <= S_i - Dn_i + (Omega - after_j - before_i)*(1 - w_ji)`` for every allowed
+    succession (j, i) with j != c;
+    (A7) ``F_c = S_d + Omega`` (the closing edge, h = 1);
+    (A8) ``Dw_d + sum_i (Dn_i + Dm_i + Dw_i + Dc_i) = Omega``: the phases fill the cycle, so
+    every chosen (A6) holds with equality;
+    (A9) ``S_d + Dw_d + before_i <= S_i - Dn_i`` and ``F_i <= S_d + Omega - after_i``:
+    every vertex lies in its robot's cycle.  (A9) makes the big-M of (A6) valid and is
+    itself the succession from c (the dummy, whose W phase comes first, stands for c).
+    Time grows along chosen successions (dm_min > 0), so no sub-cycle can be chosen.
+    """
+    choices = xs.choices
+    d = xs.vertices[robot.dummy]
+    closing = robot.vertices[-1]
+    name = robot.name
+    after = {i: 0.0 if i == closing else _shortest_stay(graph, closing) for i in robot.vertices}
+    before = {}
+    for i in robot.vertices:
+        tails = {p.tail for p in graph.vertices[i].paths}
+        before[i] = 0.0 if closing in tails else min(_shortest_stay(graph, j) for j in tails)
+    durations = Expr.of(d.post_wait)
+    for i in robot.vertices:
+        x = xs.vertices[i]
+        durations = durations + x.prior_wait + x.movement + x.post_wait
+        durations = durations + x.complementary_wait
+        vn = graph.vertices[i].name
+        model.add_le(
+            f"in_cycle_start[{vn}]",
+            d.start + d.post_wait + frame.seconds(before[i]),
+            x.start - x.prior_wait,
         )
+        model.add_le(
+            f"in_cycle_end[{vn}]",
+            x.finish + frame.seconds(after[i]),
+            d.start + frame.cycles(1),
+        )
+    model.add_eq(f"cycle_filled[{name}]", durations, frame.cycles(1))
+    model.add_eq(f"closing[{name}]", xs.vertices[closing].finish, d.start + frame.cycles(1))
+    for (j, i), w in successions(graph, robot, choices).items():
+        if j == closing:
+            continue  # (A9)
+        head = xs.vertices[i]
+        unchosen = Expr.of(1.0) - w
+        # (Omega - after_j - before_i)*(1 - w) is linear only at a fixed omega (energy
+        # MILP); the time MILP keeps Omega*(1 - w), its tau*(after + before) not a constant
+        if frame.omega is not None:
+            big_m = unchosen * max(0.0, frame.omega - after[j] - before[i])
+        else:
+            big_m = frame.cycles(unchosen)
+        model.add_le(
+            f"succession[{graph.vertices[j].name}->{graph.vertices[i].name}]",
+            xs.vertices[j].finish,
+            head.start - head.prior_wait + big_m,
+        )
+
+
+def successions(
+    graph: CellGraph, robot: RobotCycle, choices: ChoiceVariables
+) -> dict[tuple[int, int], Expr]:
+    """w_ji = sum_{t in paths(i), tail(t) = j} y_it for each allowed succession (j, i)."""
+    out: dict[tuple[int, int], Expr] = {}
+    for i in robot.vertices:
+        for p in graph.vertices[i].paths:
+            key = (p.tail, i)
+            out[key] = out.get(key, Expr()) + choices.path[(i, p.index)]
+    return out
 
 
 def duration_bounds(
     model: LinearModel, graph: CellGraph, xs: ScheduleVariables, frame: Frame
 ) -> None:
-    """Movement durations within their bounds.
+    """Movement durations within their bounds, one rule for one movement and for k paths.
 
-    (3.5) ``tau*dm_min <= Dm_i <= tau*dm_max`` / (3.31) ``dm_min <= dm_i <= dm_max``.
+    (3.5) ``tau*dm_min <= Dm_i <= tau*dm_max`` / (3.31) ``dm_min <= dm_i <= dm_max``, with a
+    vertex's k paths' envelope as its bounds.  With k > 1 paths the time MILP (transformed
+    domain) adds the chosen path's own (A10) ``Dm_i >= tau*dm_min_t - tau_max*dm_min_t*(1 -
+    y_it)`` and ``Dm_i <= tau*dm_max_t + (1 - y_it)`` (Dm_i <= 1 in transformed units):
+    exact for the chosen path, void for the others; the energy MILP bounds each path's
+    share instead (A11, :func:`energy_tangents`).
     """
+    tau = frame.tau
+    tau_upper = model.variables[tau.index].ub if tau is not None else 0.0
     for v in graph.real_vertices:
         dm = xs.vertices[v.index].movement
         model.add_le(f"duration_min[{v.name}]", frame.seconds(v.dm_min), dm)
         model.add_le(f"duration_max[{v.name}]", dm, frame.seconds(v.dm_max))
+    if tau is None:
+        return
+    for v in graph.real_vertices:
+        if len(v.paths) <= 1:
+            continue  # the envelope is this movement's own bound
+        dm = xs.vertices[v.index].movement
+        for p in v.paths:
+            unchosen = Expr.of(1.0) - xs.choices.path[(v.index, p.index)]
+            model.add_le(
+                f"path_min[{v.name},{p.index}]",
+                tau * p.dm_min - unchosen * (tau_upper * p.dm_min),
+                dm,
+            )
+            model.add_le(f"path_max[{v.name},{p.index}]", dm, tau * p.dm_max + unchosen)
 
 
 def minimal_post_waits(
@@ -246,19 +362,49 @@ def energy_tangents(
     graph: CellGraph,
     xs: ScheduleVariables,
     cuts: Mapping[int, Sequence[TangentCut]],
+    path_cuts: Mapping[tuple[int, int], Sequence[TangentCut]],
 ) -> None:
-    """Movement energy bounded below by tangents of its convex profile.
+    """Movement energy bounded below by tangents of its convex profile, one rule for a
+    vertex's one movement and for its k alternative paths.
 
-    (3.37) ``offset_it <= E_i + slope_it*dm_i`` in the thesis's sign convention; here each
-    cut is a line ``E >= offset + slope*dm``, i.e. the thesis's slope is ``-slope``.
+    One movement (the thesis's vertex, or a vertex with one path): (3.37)
+    ``offset_it <= E_i + slope_it*dm_i`` in the thesis's sign convention; here each cut is
+    a line ``E >= offset + slope*dm``, i.e. the thesis's slope is ``-slope``.
+
+    k > 1 paths (Bukata et al.), disaggregated (convex hull): (A11) ``dm_i = sum_t dm_it``
+    with ``dm_min_t*y_it <= dm_it <= dm_max_t*y_it``; (A12) ``E_it >= slope_tk*dm_it +
+    offset_tk*y_it`` for every tangent k of path t, and ``E_i = sum_t E_it``.  The
+    relaxation of each vertex's choice is its convex hull (the perspective of every
+    tangent), far tighter than a big-M per tangent; with y = 1 it is (3.37).
+
+    ``cuts`` holds a plain vertex's tangents, ``path_cuts`` each (vertex, path)'s.
     """
+    choices = xs.choices
     for v in graph.real_vertices:
-        if v.paths:
-            continue  # tangents per path: alternatives.energy_paths
         x = xs.vertices[v.index]
         assert x.energy is not None
-        for t, cut in enumerate(cuts[v.index]):
-            model.add_le(f"tangent[{v.name},{t}]", x.movement * cut.slope + cut.offset, x.energy)
+        if len(v.paths) <= 1:
+            lines = path_cuts[(v.index, 0)] if v.paths else cuts[v.index]
+            for t, cut in enumerate(lines):
+                model.add_le(
+                    f"tangent[{v.name},{t}]", x.movement * cut.slope + cut.offset, x.energy
+                )
+            continue
+        parts: list[Expr] = []
+        energies: list[Expr] = []
+        for p in v.paths:
+            y = choices.path[(v.index, p.index)]
+            tag = f"{v.name},{p.index}"
+            dm = model.add_var(f"path_movement[{tag}]", 0.0, p.dm_max)
+            e = model.add_var(f"path_energy[{tag}]", 0.0, energy=True)
+            model.add_le(f"path_dm_min[{tag}]", y * p.dm_min, dm)
+            model.add_le(f"path_dm_max[{tag}]", dm, y * p.dm_max)
+            for k, cut in enumerate(path_cuts[(v.index, p.index)]):
+                model.add_le(f"path_tangent[{tag},{k}]", dm * cut.slope + y * cut.offset, e)
+            parts.append(Expr.of(dm))
+            energies.append(Expr.of(e))
+        model.add_eq(f"path_split[{v.name}]", x.movement, total(parts))
+        model.add_eq(f"path_energy_sum[{v.name}]", x.energy, total(energies))
 
 
 def idle_mode_choice(
