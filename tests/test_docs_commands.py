@@ -541,6 +541,17 @@ WHY_REPLAY = (
     "through optimise, and tests/test_physics_cells.py through the loop)"
 )
 
+
+def _has_urdf_extra() -> bool:
+    """Whether the optional extra robocell[urdf] (Pinocchio, coal) can be imported."""
+    try:
+        import coal  # noqa: F401
+        import pinocchio  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
 SPECS: dict[tuple[str, str], Run | Skip] = {
     (
         "docs/plots.md",
@@ -654,10 +665,14 @@ SPECS: dict[tuple[str, str], Run | Skip] = {
             ROOT / "tests/fixtures/bukata/minimal.xml", tmp / "fixture.xml"
         ),
     ),
-    ("README.md", "pip install -e '.[urdf]' && robocell optimise cells/urdf-two-arms.yaml"): Run(
-        script="robocell optimise cells/urdf-two-arms.yaml",
-        why="the extra is installed already (tests/simulators/test_urdf_robots.py skips "
-        "without it); installing into the test's environment is .ci/run's job",
+    ("README.md", "pip install -e '.[urdf]' && robocell optimise cells/urdf-two-arms.yaml"): (
+        Run(
+            script="robocell optimise cells/urdf-two-arms.yaml",
+            why="the extra is installed already; installing into the test's environment is "
+            ".ci/run's job (it installs robocell[urdf])",
+        )
+        if _has_urdf_extra()
+        else Skip(why="needs the optional extra robocell[urdf] (pip install 'robocell[urdf]')")
     ),
     ("docs/cell-format.md", "robocell validate cells/figure-2-1.yaml"): Run(
         verify=verify_shown_output
