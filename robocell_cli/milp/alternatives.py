@@ -17,7 +17,7 @@ from robocell_cli.cell.graph import (
     RobotCycle,
     compatible_position_pairs,
 )
-from robocell_cli.milp.constraints import IdleOptionLike, successions
+from robocell_cli.milp.constraints import IdleOptionLike, idle_split, successions
 from robocell_cli.milp.model import Expr, LinearModel, total
 from robocell_cli.milp.variables import (
     ChoiceVariables,
@@ -156,41 +156,13 @@ def waiting_energy(
                     stay_parts.append(x.post_wait + x.complementary_wait)
                     cost = cost + (x.post_wait + x.complementary_wait) * float(pos.power or 0.0)
                     continue
-                share = Expr()
-                motors_on = sel
-                if options:
-                    # the base mode needs no binary: the cheapest of motors on and the modes
-                    # any stay here is long enough for (min_idle <= dw_min); it gets what
-                    # the other modes leave.  Modes dearer than it, or needing more than
-                    # the longest stay, are never worth a binary (dominated / impossible).
-                    always = [o for o in options if o.min_idle <= low + 1e-12]
-                    base = min(always, key=lambda o: o.power)
-                    choices.base_mode[(i, pos.index)] = base.mode
-                    useful = [
-                        o
-                        for o in options
-                        if o not in always and o.power < base.power and o.min_idle <= limit
-                    ]
-                    for opt in useful:
-                        z = model.add_var(f"idle_pick[{tag},{opt.mode}]", 0.0, 1.0, integer=True)
-                        u = model.add_var(f"idle_time[{tag},{opt.mode}]", 0.0, limit)
-                        model.add_le(f"idle_max[{tag},{opt.mode}]", u, Expr.of(z) * limit)
-                        if opt.min_idle > 0:
-                            model.add_le(
-                                f"idle_min[{tag},{opt.mode}]", Expr.of(z) * opt.min_idle, u
-                            )
-                        motors_on = motors_on - z
-                        share = share + u
-                        cost = cost + u * opt.power
-                        choices.idle[(i, pos.index, opt.mode)] = (z, u)
-                    model.add_le(f"idle_one[{tag}]", Expr.of(0.0), motors_on)
-                    power = base.power
-                else:
-                    power = float(pos.power or 0.0)
-                u0 = model.add_var(f"stay[{tag}]", 0.0, limit)
-                model.add_le(f"stay_max[{tag}]", u0, motors_on * limit)
-                share = share + u0
-                cost = cost + u0 * power
+                split = idle_split(model, tag, options, sel, low, limit, float(pos.power or 0.0))
+                if split.base_mode is not None:
+                    choices.base_mode[(i, pos.index)] = split.base_mode
+                for mode, pair in split.picks.items():
+                    choices.idle[(i, pos.index, mode)] = pair
+                share = split.share
+                cost = cost + split.cost
                 if low > 0:
                     model.add_le(f"stay_min[{tag}]", sel * low, share)
                 stay_parts.append(share)

@@ -8,10 +8,11 @@ time MILP and ``c`` in the energy MILP; ``frame.cycles(k)`` is ``k`` or ``k*omeg
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
 from typing import Protocol
 
 from robocell_cli.cell.graph import CellGraph, GraphLink, Resolution, RobotCycle, canonical_cuts
-from robocell_cli.milp.model import Expr, LinearModel, total
+from robocell_cli.milp.model import Expr, LinearModel, Var, total
 from robocell_cli.milp.variables import (
     ChoiceVariables,
     Frame,
@@ -407,6 +408,82 @@ def energy_tangents(
         model.add_eq(f"path_energy_sum[{v.name}]", x.energy, total(energies))
 
 
+@dataclass
+class IdleSplit:
+    """How one stay is spent in idle modes (:func:`idle_split`).
+
+    Attributes
+    ----------
+    share
+        The stay's time the split covers: the base mode's and the other modes' times.
+    cost
+        Its energy, J.
+    base_mode
+        The mode that needs no binary (``None`` without modes).
+    picks
+        Per other mode, its binary and its time.
+    """
+
+    share: Expr
+    cost: Expr
+    base_mode: str | None
+    picks: dict[str, tuple[Var, Var]]
+
+
+def idle_split(
+    model: LinearModel,
+    tag: str,
+    options: Sequence[IdleOptionLike] | None,
+    selected: Expr,
+    shortest_stay: float,
+    longest_stay: float,
+    power: float,
+) -> IdleSplit:
+    """Power-saving modes while waiting (beyond the thesis; Bukata 2019), one formulation
+    for a vertex's W phase and for each of its alternative positions (A13).
+
+    The base mode needs no binary: the cheapest of motors-on and the modes every stay is
+    long enough for (``min_idle <= shortest_stay``, the minimal post-wait); it gets the time
+    the other modes leave, ``u_0 <= L*(x - sum_m z_m)`` with ``x`` the stay's selection (the
+    constant 1 for a vertex's only position) and ``L`` the longest stay.  A mode cheaper
+    than the base that a stay can reach (``min_idle <= L``) gets a binary z_m and its time
+    u_m: ``min_idle_m*z_m <= u_m <= L*z_m``; dearer or unreachable modes never pay (dominated
+    or impossible) and get nothing.  The cost is ``P_base*u_0 + sum_m P_m*u_m``.  Measured
+    against a binary on every mode, motors-on included: the same optimum and LP bound, 20 %
+    fewer binaries (docs/model.md, Power-saving modes).  Without modes the stay is ``u_0``
+    at ``power``.
+    """
+    share = Expr()
+    cost = Expr()
+    motors_on = selected
+    picks: dict[str, tuple[Var, Var]] = {}
+    base_mode: str | None = None
+    if options:
+        always = [o for o in options if o.min_idle <= shortest_stay + 1e-12]
+        base = min(always, key=lambda o: o.power)
+        base_mode = base.mode
+        useful = [
+            o
+            for o in options
+            if o not in always and o.power < base.power and o.min_idle <= longest_stay
+        ]
+        for opt in useful:
+            z = model.add_var(f"idle_pick[{tag},{opt.mode}]", 0.0, 1.0, integer=True)
+            u = model.add_var(f"idle_time[{tag},{opt.mode}]", 0.0, longest_stay)
+            model.add_le(f"idle_max[{tag},{opt.mode}]", u, Expr.of(z) * longest_stay)
+            if opt.min_idle > 0:
+                model.add_le(f"idle_min[{tag},{opt.mode}]", Expr.of(z) * opt.min_idle, u)
+            motors_on = motors_on - z
+            share = share + u
+            cost = cost + u * opt.power
+            picks[opt.mode] = (z, u)
+        model.add_le(f"idle_one[{tag}]", Expr.of(0.0), motors_on)
+        power = base.power
+    base_time = model.add_var(f"stay[{tag}]", 0.0, longest_stay)
+    model.add_le(f"stay_max[{tag}]", base_time, motors_on * longest_stay)
+    return IdleSplit(share + base_time, cost + base_time * power, base_mode, picks)
+
+
 def idle_mode_choice(
     model: LinearModel,
     graph: CellGraph,
@@ -414,37 +491,27 @@ def idle_mode_choice(
     frame: Frame,
     options: Mapping[int, Sequence[IdleOptionLike]],
 ) -> dict[int, Expr]:
-    """Power-saving modes while waiting after a movement (beyond the thesis; Bukata 2019).
+    """Idle modes of the W phase of each vertex with modes (energy MILP): :func:`idle_split`
+    over ``dw_i + dc_i``, the stay at most ``L = min(omega, max_stay_i)`` long.
 
-    For vertex i with modes m (motors-on included) a binary y_im picks one mode for its
-    whole W phase, and t_im is the time spent in it:
-    ``sum_m y_im = 1``, ``sum_m t_im = dw_i + dc_i``,
-    ``min_idle_m * y_im <= t_im <= omega * y_im``.
-    The W phase then costs ``sum_m P_im * t_im`` instead of ``P_W_i*(dw_i + dc_i)``; the
-    formulation is exact (a mode is used only for an idle time of at least its minimum).
-    Returns the W-phase energy expression of each vertex with modes.
+    Returns the W-phase energy expression of each vertex with modes (it replaces
+    ``P_W_i*(dw_i + dc_i)``); each mode's binary is in ``xs.idle``, the base mode in
+    ``xs.idle_base``.
     """
     energy: dict[int, Expr] = {}
     for i, opts in options.items():
+        v = graph.vertices[i]
         x = xs.vertices[i]
-        name = graph.vertices[i].name
-        picks: list[Expr] = []
-        times: list[Expr] = []
-        cost = Expr()
-        for opt in opts:
-            pick = model.add_var(f"idle_pick[{name},{opt.mode}]", 0.0, 1.0, integer=True)
-            time = model.add_var(f"idle_time[{name},{opt.mode}]", 0.0, frame.period)
-            model.add_le(f"idle_max[{name},{opt.mode}]", time, frame.cycles(pick))
-            if opt.min_idle > 0:
-                # energy MILP only (omega fixed), so min_idle * y stays linear
-                model.add_le(f"idle_min[{name},{opt.mode}]", Expr.of(pick) * opt.min_idle, time)
-            picks.append(Expr.of(pick))
-            times.append(Expr.of(time))
-            cost = cost + time * opt.power
-            xs.idle[(i, opt.mode)] = (pick, time)
-        model.add_eq(f"idle_one[{name}]", sum(picks, Expr()), 1.0)
-        model.add_eq(f"idle_split[{name}]", sum(times, Expr()), x.post_wait + x.complementary_wait)
-        energy[i] = cost
+        period = frame.period
+        longest = min(period, v.max_stay) if v.max_stay is not None else period
+        shortest = 0.0 if v.is_entity else v.dw_min
+        split = idle_split(model, v.name, opts, Expr.of(1.0), shortest, longest, opts[0].power)
+        model.add_eq(f"idle_split[{v.name}]", split.share, x.post_wait + x.complementary_wait)
+        for mode, pair in split.picks.items():
+            xs.idle[(i, mode)] = pair
+        assert split.base_mode is not None
+        xs.idle_base[i] = split.base_mode
+        energy[i] = split.cost
     return energy
 
 

@@ -91,9 +91,12 @@ def read_schedule(
                         idle_mode = mode
             else:
                 mapping = speed_map(cell, vertex)
-                for (index, mode), (pick, _time) in built.variables.idle.items():
-                    if index == i and values[pick.index] > 0.5 and idle is not None:
-                        idle_mode = None if mode == MOTORS_ON else mode
+                if idle is not None and i in built.variables.idle_base:
+                    base = built.variables.idle_base[i]
+                    idle_mode = None if base == MOTORS_ON else base
+                    for (index, mode), (pick, _time) in built.variables.idle.items():
+                        if index == i and values[pick.index] > 0.5:
+                            idle_mode = mode
             if mapping is None:
                 speed = cell.speed_limits.max
             else:

@@ -86,6 +86,8 @@ class ScheduleVariables:
     """x_k per collision resolution (binary anchored; integer shift in free cycles)."""
     idle: dict[tuple[int, str], tuple[Var, Var]] = field(default_factory=dict)
     """(vertex, idle mode) -> (pick binary, time in the mode) where modes exist."""
+    idle_base: dict[int, str] = field(default_factory=dict)
+    """vertex -> the idle mode its W phase uses when no binary picks another."""
     choices: ChoiceVariables = field(default_factory=lambda: ChoiceVariables())
     """The selections of positions and paths (empty tables for a cell without
     alternatives), created with the other variables."""
