@@ -8,7 +8,7 @@ where the polynomial is not) and linearised by tangents within a tolerance.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 from robocell_cli.cell.graph import CellGraph, GraphVertex
@@ -42,42 +42,86 @@ class PathEnergy:
 class VertexEnergy:
     """What the energy MILP knows of one vertex's energy.
 
+    Every vertex has at least one movement into it: its one path (a vertex of a robot
+    without alternatives, or with one path) or each of its alternative paths, each with
+    its convex profile and tangents (:class:`PathEnergy`).
+
     Attributes
     ----------
     index, name
         Graph vertex.
-    profile
-        Convex movement-energy profile E(dm), J over s.
-    cuts
-        Tangents bounding it from below (eq. 3.37).
-    linearisation_error
-        max over the domain of profile minus the cuts' maximum, J.
+    paths
+        Per path into the vertex, its profile E(dm) (J over s), tangents (eq. 3.37) and
+        where they come from.
     power_before, power_after
         P_N and P_W, W.
-    source
-        ``profile`` (the cell's polynomial), ``fit`` (fitted to samples) or ``estimator``.
-    fit
-        The least-squares fit when the source is ``fit``.
     """
 
     index: int
     name: str
-    profile: EnergyProfile
-    cuts: tuple[Cut, ...]
-    linearisation_error: float
+    paths: tuple[PathEnergy, ...]
     power_before: float
     power_after: float
-    source: str
-    fit: FitResult | None = None
-    paths: tuple[PathEnergy, ...] = ()
-    """Per path, for vertices of robots with alternatives (``profile``/``cuts`` are then the
-    first path's; use :meth:`movement_profile` with the chosen path)."""
+
+    def __post_init__(self) -> None:
+        if not self.paths:
+            raise ValueError(f"vertex {self.name!r}: energy data needs at least one path")
+
+    @classmethod
+    def single(
+        cls,
+        index: int,
+        name: str,
+        profile: EnergyProfile,
+        cuts: Sequence[Cut],
+        power_before: float,
+        power_after: float,
+        source: str,
+        fit: FitResult | None = None,
+    ) -> VertexEnergy:
+        """A vertex with one movement into it (the thesis's vertex)."""
+        path = PathEnergy(
+            0, "", profile, tuple(cuts), profile.linearisation_error(cuts), source, fit
+        )
+        return cls(index, name, (path,), power_before, power_after)
+
+    def _only(self) -> PathEnergy:
+        if len(self.paths) != 1:
+            raise ValueError(
+                f"vertex {self.name!r} has {len(self.paths)} paths: take the chosen one "
+                "(movement_profile(path), paths[path])"
+            )
+        return self.paths[0]
+
+    @property
+    def profile(self) -> EnergyProfile:
+        """The profile of the vertex's one movement (``ValueError`` with several paths)."""
+        return self._only().profile
+
+    @property
+    def cuts(self) -> tuple[Cut, ...]:
+        """The tangents of the vertex's one movement (``ValueError`` with several paths)."""
+        return self._only().cuts
+
+    @property
+    def source(self) -> str:
+        """``profile``, ``fit`` or ``estimator``; ``mixed`` when its paths' differ."""
+        sources = {p.source for p in self.paths}
+        return sources.pop() if len(sources) == 1 else "mixed"
+
+    @property
+    def fit(self) -> FitResult | None:
+        """The least-squares fit of the vertex's one movement, if fitted."""
+        return self.paths[0].fit if len(self.paths) == 1 else None
+
+    @property
+    def linearisation_error(self) -> float:
+        """The largest over its paths of profile minus the cuts' maximum, J."""
+        return max(p.linearisation_error for p in self.paths)
 
     def movement_profile(self, path: int | None = None) -> EnergyProfile:
-        """The profile of the chosen ``path`` (index), or the vertex's own."""
-        if path is not None and self.paths:
-            return self.paths[path].profile
-        return self.profile
+        """The profile of the chosen ``path`` (index; ``None``: the vertex's one movement)."""
+        return self.paths[path].profile if path is not None else self.profile
 
 
 def vertex_polynomial(
@@ -197,18 +241,12 @@ def _alternative_energy(
         )
     if problems:
         raise EnergyDataError(problems)
-    first = paths[0]
     return VertexEnergy(
         index=gv.index,
         name=gv.name,
-        profile=first.profile,
-        cuts=first.cuts,
-        linearisation_error=max(p.linearisation_error for p in paths),
+        paths=tuple(paths),
         power_before=float(gv.power_before or 0.0),
         power_after=float(gv.positions[0].power or 0.0),
-        source=first.source,
-        fit=first.fit,
-        paths=tuple(paths),
     )
 
 
@@ -220,17 +258,15 @@ def _with_cuts(
     tolerance_fraction: float,
 ) -> VertexEnergy:
     tolerance = default_tolerance(profile, tolerance_fraction)
-    cuts = profile.tangent_cuts(tolerance)
-    return VertexEnergy(
-        index=gv.index,
-        name=gv.name,
-        profile=profile,
-        cuts=tuple(cuts),
-        linearisation_error=profile.linearisation_error(cuts),
-        power_before=float(gv.power_before or 0.0),
-        power_after=float(gv.power_after or 0.0),
-        source=source,
-        fit=fit,
+    return VertexEnergy.single(
+        gv.index,
+        gv.name,
+        profile,
+        profile.tangent_cuts(tolerance),
+        float(gv.power_before or 0.0),
+        float(gv.power_after or 0.0),
+        source,
+        fit,
     )
 
 

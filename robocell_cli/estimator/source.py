@@ -214,17 +214,15 @@ def _cell_energy(cell: Cell, index: int, vertex: Vertex, dm: tuple[float, float]
     if vertex.wait_power is None:
         raise EstimatorError(f"vertex {vertex.name!r}: no wait_power {{before, after}} (W)")
     profile = make_profile(polynomial, dm, name=vertex.name)
-    cuts = profile.tangent_cuts(default_tolerance(profile))
-    return VertexEnergy(
-        index=index,
-        name=vertex.name,
-        profile=profile,
-        cuts=tuple(cuts),
-        linearisation_error=profile.linearisation_error(cuts),
-        power_before=float(vertex.wait_power.before),
-        power_after=float(vertex.wait_power.after),
-        source="fit" if fit else "profile",
-        fit=fit,
+    return VertexEnergy.single(
+        index,
+        vertex.name,
+        profile,
+        profile.tangent_cuts(default_tolerance(profile)),
+        float(vertex.wait_power.before),
+        float(vertex.wait_power.after),
+        "fit" if fit else "profile",
+        fit,
     )
 
 
@@ -268,17 +266,9 @@ def estimated_energy(
         columns = vertex_columns(cell, simulator, estimator, gv.name)
         # a non-convex estimate becomes its lower convex envelope, with a warning
         profile, _ = vertex_profile(estimator, columns, gv.name)
-        cuts = tuple(profile.tangent_cuts())
         power = profile.right_slope
-        out[gv.index] = VertexEnergy(
-            index=gv.index,
-            name=gv.name,
-            profile=profile,
-            cuts=cuts,
-            linearisation_error=profile.linearisation_error(cuts),
-            power_before=power,
-            power_after=power,
-            source="estimator",
+        out[gv.index] = VertexEnergy.single(
+            gv.index, gv.name, profile, profile.tangent_cuts(), power, power, "estimator"
         )
     return out
 

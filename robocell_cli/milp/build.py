@@ -128,7 +128,6 @@ def build_energy_milp(
     return _energy_milp(
         graph,
         omega,
-        {i: ve.cuts for i, ve in vertices.items()},
         waiting_powers(graph, vertices),
         resolutions,
         idle_options(graph, vertices),
@@ -140,7 +139,6 @@ def build_energy_milp(
 def _energy_milp(
     graph: CellGraph,
     omega: float,
-    cuts: Mapping[int, Sequence[c.TangentCut]],
     powers: Mapping[int, tuple[float, float]],
     resolutions: Iterable[Resolution],
     idle: Mapping[int, Sequence[c.IdleOptionLike]],
@@ -155,7 +153,7 @@ def _energy_milp(
     resolutions = tuple(resolutions)
     big_m = _collision_big_m(omega, graph.safety_gap)
     _common_constraints(model, graph, xs, frame, resolutions, big_m)
-    c.energy_tangents(model, graph, xs, cuts, path_cuts)
+    c.energy_tangents(model, graph, xs, path_cuts)
     idle_energy = c.idle_mode_choice(model, graph, xs, frame, idle)
     wait_energy = {}
     if graph.has_alternatives:

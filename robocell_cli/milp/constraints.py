@@ -362,7 +362,6 @@ def energy_tangents(
     model: LinearModel,
     graph: CellGraph,
     xs: ScheduleVariables,
-    cuts: Mapping[int, Sequence[TangentCut]],
     path_cuts: Mapping[tuple[int, int], Sequence[TangentCut]],
 ) -> None:
     """Movement energy bounded below by tangents of its convex profile, one rule for a
@@ -378,15 +377,14 @@ def energy_tangents(
     relaxation of each vertex's choice is its convex hull (the perspective of every
     tangent), far tighter than a big-M per tangent; with y = 1 it is (3.37).
 
-    ``cuts`` holds a plain vertex's tangents, ``path_cuts`` each (vertex, path)'s.
+    ``path_cuts`` holds each (vertex, path)'s tangents (path 0: a vertex's one movement).
     """
     choices = xs.choices
     for v in graph.real_vertices:
         x = xs.vertices[v.index]
         assert x.energy is not None
         if len(v.paths) <= 1:
-            lines = path_cuts[(v.index, 0)] if v.paths else cuts[v.index]
-            for t, cut in enumerate(lines):
+            for t, cut in enumerate(path_cuts[(v.index, 0)]):
                 model.add_le(
                     f"tangent[{v.name},{t}]", x.movement * cut.slope + cut.offset, x.energy
                 )

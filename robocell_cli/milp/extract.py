@@ -118,7 +118,7 @@ def read_schedule(
             if energy is not None and i in energy:
                 ve = energy[i]
                 draw = chosen_draw(graph, i, ve, sv, idle or {}, position_idle)
-                source = ve.paths[path_of[i]].source if ve.paths else ve.source
+                source = ve.paths[path_of.get(i, 0)].source
                 sv = replace(
                     sv,
                     energy=vertex_energy(sv, draw),

@@ -406,9 +406,9 @@ def test_profiles_draw_the_chosen_path_and_the_others_faintly() -> None:
     others = Counter(fields[0] for fields, _ in tagged(fig, "other-path"))
     chosen_not_first = 0
     for ve in energies.values():
-        if not ve.paths:
-            continue
         sv = result.schedule.vertex(ve.name)
+        if sv.path is None:
+            continue  # a vertex of a robot without alternatives: its one movement
         (path,) = [p for p in ve.paths if p.label == sv.path]
         chosen_not_first += path is not ve.paths[0]
         x = np.asarray(curves[ve.name].get_xdata(), dtype=float)

@@ -219,8 +219,8 @@ def profile_grid(
 
 def _chosen_path(ve: VertexEnergy, schedule: Schedule | None) -> PathEnergy | None:
     """The path of an alternatives vertex the schedule chose (its first without one)."""
-    if not ve.paths:
-        return None
+    if len(ve.paths) == 1:
+        return None  # the vertex's one movement
     label = schedule.vertex(ve.name).path if schedule is not None else None
     return next((p for p in ve.paths if p.label == label), ve.paths[0])
 
@@ -231,7 +231,7 @@ def _profile_panel(
     path = _chosen_path(ve, schedule)
     profile = path.profile if path is not None else ve.profile
     cuts = path.cuts if path is not None else ve.cuts
-    others = [p for p in ve.paths if p is not path]
+    others = [p for p in ve.paths if p is not path] if path is not None else []
     lo, hi = profile.domain
     t = np.linspace(lo, hi, 200 if hi > lo else 1)
     e = np.asarray(profile(t), dtype=np.float64)
