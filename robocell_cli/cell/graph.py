@@ -106,9 +106,13 @@ class GraphVertex:
     power_after: float | None
     max_stay: float | None = None
     positions: tuple[GraphPosition, ...] = ()
-    """Alternative positions; empty for vertices of robots without alternatives."""
+    """Its positions, at least one for a real vertex (one implicit position at its
+    ``wait_power.after`` when the cell declares none); empty for a dummy."""
     paths: tuple[GraphPath, ...] = ()
-    """Alternative paths into the vertex; empty for robots without alternatives."""
+    """The paths into it, at least one for a real vertex (one implicit path from the vertex
+    before it in the list when the cell declares none); empty for a dummy."""
+    chooses: bool = False
+    """Whether its robot chooses positions, paths or its order (the MILPs' selections)."""
 
     def path(self, label: str) -> GraphPath:
         """The path labelled ``label``; ``KeyError`` if there is none."""
@@ -366,9 +370,9 @@ def _paths(cell: Cell, robot: Robot, k: int, first_index: int) -> tuple[GraphPat
 def build_graph(cell: Cell) -> CellGraph:
     """Derive the graph of a validated cell: dummies, edges with h, links, collision zones.
 
-    For a robot with alternatives the edges are those of its list order (one valid order
-    need not be it; the MILPs choose the order from the vertices' paths), and every
-    vertex carries its positions and paths.
+    Every real vertex carries its positions and paths (one implicit each where the cell
+    declares none).  For a robot with alternatives the edges are those of its list order
+    (one valid order need not be it; the MILPs choose the order from the vertices' paths).
     """
     vertices: list[GraphVertex] = []
     edges: list[Edge] = []
@@ -397,8 +401,8 @@ def build_graph(cell: Cell) -> CellGraph:
         first_index = len(vertices)
         for k, vertex in enumerate(robot.vertices):
             dm_min, dm_max = cell.duration_bounds(vertex)
-            positions = _positions(vertex) if alternative else ()
-            paths = _paths(cell, robot, k, first_index) if alternative else ()
+            positions = _positions(vertex)
+            paths = _paths(cell, robot, k, first_index)
             power_before = vertex.wait_power.before if vertex.wait_power else None
             power_after = vertex.wait_power.after if vertex.wait_power else None
             if len(positions) == 1 and vertex.positions is not None:
@@ -420,6 +424,7 @@ def build_graph(cell: Cell) -> CellGraph:
                     max_stay=vertex.max_stay,
                     positions=positions,
                     paths=paths,
+                    chooses=alternative,
                 )
             )
         chain = [dummy.index, *real]

@@ -165,7 +165,7 @@ def measured_energy(
     out: dict[int, VertexEnergy] = {}
     for gv in graph.real_vertices:
         vertex = cell.find_vertex(gv.name)
-        if gv.paths:
+        if gv.chooses:
             # every vertex and every path is checked, so that one error lists them all
             power = _alternative_power_problems(graph, gv)
             try:

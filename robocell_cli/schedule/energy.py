@@ -133,7 +133,7 @@ def chosen_draw(
         If a vertex of a robot with alternatives names no known path or position.
     """
     gv = graph.vertices[index]
-    if not gv.paths:
+    if not gv.chooses:
         return measured_draw(ve, sv, idle.get(index))
     path = gv.path(sv.path or "")
     position = gv.position(sv.position or "")
@@ -159,7 +159,7 @@ def resting_power(
     position chosen there when the robot has alternatives."""
     rc = graph.robots[robot]
     last = graph.vertices[rc.vertices[-1]]
-    if last.paths:
+    if last.chooses:
         name = schedule.robots[robot].vertices[-1].position or ""
         return float(last.position(name).power or 0.0)
     return energy[last.index].power_after

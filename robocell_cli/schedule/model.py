@@ -192,7 +192,7 @@ class Schedule:
 
     def _made_choice(self, graph: CellGraph, index: int, phase: Phase) -> Choice:
         gv = graph.vertices[index]
-        if not gv.paths:
+        if not gv.chooses:
             return ()
         sv = self.vertex(gv.name)
         if phase == "W":

@@ -334,7 +334,7 @@ def _check_vertices(graph: CellGraph, schedule: Schedule, tol: float, bad: list[
                 if value < -tol:
                     bad.append(Violation(label, v.name, f"negative: {value:.6g} s"))
             dm_min, dm_max = gv.dm_min, gv.dm_max
-            if gv.paths:
+            if gv.chooses:
                 path = gv.path(v.path or "")
                 dm_min, dm_max = path.dm_min, path.dm_max
             if not dm_min - tol <= v.movement <= dm_max + tol:

@@ -295,7 +295,7 @@ def at_full_speed(graph: CellGraph) -> CellGraph:
     a robot with alternatives, every path at its own fastest duration."""
     vertices = []
     for v in graph.vertices:
-        if v.paths:
+        if v.chooses:
             # every path at its own fastest duration; the envelope over them
             paths = tuple(replace(p, dm_max=p.dm_min) for p in v.paths)
             fastest = max(p.dm_min for p in paths)
@@ -322,7 +322,7 @@ def at_uniform_speed(graph: CellGraph, speed: float) -> CellGraph:
             vertices.append(v)
             continue
         vertex = cell.find_vertex(v.name)
-        if v.paths:
+        if v.chooses:
             paths = []
             for p in v.paths:
                 mapping = speed_map(cell, vertex.movement_data(p.label))
