@@ -89,11 +89,13 @@ class Scene:
             )
             for spec in obstacles
         )
-        self._bodies: dict[int, Any] = {}
+        self._bodies: dict[tuple[Any, ...], Any] = {}
 
     def body(self, robot: PlacedRobot) -> Any:
         """The coal body of a placed robot (cached)."""
-        key = id(robot)
+        # by what places it (a scene outlives the run's PlacedRobot objects; the simulator
+        # keeps each model alive, so its id is stable)
+        key = (robot.name, id(robot.model), robot.base)
         if key not in self._bodies:
             from robocell_cli.physics.urdf.arm import UrdfArm
             from robocell_cli.physics.urdf.collision import CapsuleBody, UrdfBody

@@ -94,6 +94,23 @@ def read_outline(file: Path) -> UrdfOutline:
     """
     if not file.is_file():
         raise UrdfOutlineError(f"URDF file {str(file)!r} does not exist")
+    # a cell is validated again after its measurements and in every batch worker: read each
+    # file once while it is unchanged
+    stat = file.stat()
+    key = (str(file.resolve()), stat.st_mtime_ns, stat.st_size)
+    cached = _OUTLINES.get(key)
+    if cached is not None:
+        return cached
+    outline = _read_outline(file)
+    _OUTLINES[key] = outline
+    return outline
+
+
+_OUTLINES: dict[tuple[str, int, int], UrdfOutline] = {}
+"""Outlines read, by (resolved path, modification time, size)."""
+
+
+def _read_outline(file: Path) -> UrdfOutline:
     try:
         text = read_text(file)
         root = ElementTree.fromstring(text)

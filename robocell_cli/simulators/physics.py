@@ -165,6 +165,7 @@ class PhysicsSimulator:
         self._replay = ReplaySimulator()
         self._models: dict[str, RobotModel] = {}
         self._results: dict[tuple[Any, ...], MotionResult] = {}
+        self._scenes: dict[tuple[ObstacleSpec, ...], Scene] = {}
 
     # -- robots and their movements ------------------------------------------------------
 
@@ -640,12 +641,19 @@ class PhysicsSimulator:
             )
             for ob in cell.obstacles
         ]
-        from robocell_cli.physics.urdf import UrdfError, UrdfUnavailable
+        # built once per set of obstacles: the loop runs a schedule every iteration and a
+        # mesh obstacle's hull is read from its file
+        key = tuple(specs)
+        if key not in self._scenes:
+            from robocell_cli.physics.urdf import UrdfError, UrdfUnavailable
 
-        try:
-            return Scene(specs, self.clearance_m, confirm_with_meshes=self.confirm_meshes)
-        except (UrdfUnavailable, UrdfError) as exc:
-            raise SimulatorError(f"physics: obstacles: {exc}") from None
+            try:
+                self._scenes[key] = Scene(
+                    specs, self.clearance_m, confirm_with_meshes=self.confirm_meshes
+                )
+            except (UrdfUnavailable, UrdfError) as exc:
+                raise SimulatorError(f"physics: obstacles: {exc}") from None
+        return self._scenes[key]
 
     def _faults(
         self, scene: Scene | None, timelines: list[RobotTimeline], omega: float

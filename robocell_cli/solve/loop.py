@@ -618,6 +618,28 @@ def _tolerance_margin(margin: float) -> float:
     return min(1e-6 if margin == 0.0 else 10.0 * margin, 1e-3)
 
 
+def _iteration(
+    objective: str,
+    outcome: Result,
+    simulated: float | None,
+    collisions: int,
+    cuts: int,
+    widened: int = 0,
+) -> Iteration:
+    """One line of the loop's history: the MILP ``outcome`` and what its simulation found."""
+    return Iteration(
+        objective,
+        outcome.cycle_time,
+        outcome.status.value,
+        outcome.solve.objective if outcome.status.has_solution else None,
+        simulated,
+        outcome.solve.solve_seconds,
+        collisions,
+        cuts,
+        cuts_replaced=widened,
+    )
+
+
 def _loop(
     graph: CellGraph,
     cell: Cell,
@@ -657,20 +679,8 @@ def _loop(
             outcome = optimise_energy(
                 graph, cycle, resolutions, solver, options, energy, progress=report
             )
-        milp_objective = outcome.solve.objective if outcome.status.has_solution else None
         if outcome.schedule is None:
-            history.append(
-                Iteration(
-                    objective,
-                    outcome.cycle_time,
-                    outcome.status.value,
-                    milp_objective,
-                    None,
-                    outcome.solve.solve_seconds,
-                    0,
-                    0,
-                )
-            )
+            history.append(_iteration(objective, outcome, None, 0, 0))
             say(f"{objective} MILP: {outcome.status.value}")
             return finished(outcome, StopReason.NO_SCHEDULE, resolutions)
         schedule = interpolate_speeds(cell, outcome.schedule)
@@ -684,16 +694,7 @@ def _loop(
         if simulation.faults:
             # a robot touches an obstacle or itself: a fault of a path, no cut avoids it
             history.append(
-                Iteration(
-                    objective,
-                    outcome.cycle_time,
-                    outcome.status.value,
-                    milp_objective,
-                    simulation.energy,
-                    outcome.solve.solve_seconds,
-                    len(simulation.collisions),
-                    0,
-                )
+                _iteration(objective, outcome, simulation.energy, len(simulation.collisions), 0)
             )
             say(f"{objective} MILP: {len(simulation.faults)} path fault(s)")
             return finished(outcome, StopReason.PATH_FAULT, resolutions)
@@ -720,16 +721,8 @@ def _loop(
             known.add(res)
             new.append(res)
         history.append(
-            Iteration(
-                objective,
-                outcome.cycle_time,
-                outcome.status.value,
-                milp_objective,
-                simulation.energy,
-                outcome.solve.solve_seconds,
-                len(simulation.collisions),
-                len(new),
-                cuts_replaced=widened,
+            _iteration(
+                objective, outcome, simulation.energy, len(simulation.collisions), len(new), widened
             )
         )
         merged = f" ({widened} earlier cut(s) widened)" if widened else ""
