@@ -388,10 +388,12 @@ def _full_speed_run(
             full.solve.solve_seconds,
         )
     else:
-        result.notes.append(
-            f"full-speed baseline: {full.status.value} (every movement "
-            "at its fastest cannot satisfy the cell's constraints)"
+        why = (
+            "every movement at its fastest cannot satisfy the cell's constraints"
+            if full.status == SolveStatus.INFEASIBLE
+            else "none found within the limits; not proven that none exists"
         )
+        result.notes.append(f"full-speed baseline: {full.status.value} ({why})")
 
 
 def _anytime_protocol(
