@@ -114,15 +114,21 @@ class GraphVertex:
     chooses: bool = False
     """Whether its robot chooses positions, paths or its order (the MILPs' selections)."""
 
-    def path(self, label: str) -> GraphPath:
-        """The path labelled ``label``; ``KeyError`` if there is none."""
+    def path(self, label: str | None) -> GraphPath:
+        """The path labelled ``label`` (``None``: the vertex's one path, as a schedule of a
+        robot that does not choose names none); ``KeyError`` if there is none."""
+        if label is None and len(self.paths) == 1:
+            return self.paths[0]
         for p in self.paths:
             if p.label == label:
                 return p
         raise KeyError(f"vertex {self.name!r} has no path {label!r}")
 
-    def position(self, name: str) -> GraphPosition:
-        """The position called ``name``; ``KeyError`` if there is none."""
+    def position(self, name: str | None) -> GraphPosition:
+        """The position called ``name`` (``None``: the vertex's one position); ``KeyError``
+        if there is none."""
+        if name is None and len(self.positions) == 1:
+            return self.positions[0]
         for p in self.positions:
             if p.name == name:
                 return p

@@ -11,7 +11,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
-from robocell_cli.cell.graph import CellGraph, GraphVertex
+from robocell_cli.cell.graph import CellGraph, GraphPath, GraphVertex
 from robocell_cli.cell.model import Cell, Path, Vertex
 from robocell_cli.energy.laurent import FitResult, LaurentPolynomial, fit_laurent
 from robocell_cli.energy.profiles import (
@@ -27,7 +27,8 @@ from robocell_cli.errors import EnergyDataError as EnergyDataError
 
 @dataclass(frozen=True)
 class PathEnergy:
-    """Energy of one alternative path into a vertex: its convex profile and tangents."""
+    """Energy of one movement into a vertex (its one movement, or one of its alternative
+    paths): its convex profile and tangents, and P_N of a prior wait before it."""
 
     index: int
     label: str
@@ -35,6 +36,9 @@ class PathEnergy:
     cuts: tuple[Cut, ...]
     linearisation_error: float
     source: str
+    power_before: float
+    """P_N, W: the power of a prior wait when the vertex is entered by this path (the
+    vertex's ``wait_power.before``, else the power at the position the path leaves)."""
     fit: FitResult | None = None
 
 
@@ -42,30 +46,33 @@ class PathEnergy:
 class VertexEnergy:
     """What the energy MILP knows of one vertex's energy.
 
-    Every vertex has at least one movement into it: its one path (a vertex of a robot
-    without alternatives, or with one path) or each of its alternative paths, each with
-    its convex profile and tangents (:class:`PathEnergy`).
+    Every vertex has at least one movement into it and at least one position to wait at:
+    its one path and position (the thesis's vertex), or each of its alternatives.  A
+    waiting price is energy data like a profile (the estimator estimates it), so every
+    power the MILP, the checker and the plots price a wait with is here.
 
     Attributes
     ----------
     index, name
         Graph vertex.
     paths
-        Per path into the vertex, its profile E(dm) (J over s), tangents (eq. 3.37) and
-        where they come from.
-    power_before, power_after
-        P_N and P_W, W.
+        Per path into the vertex, its profile E(dm) (J over s), tangents (eq. 3.37), where
+        they come from and P_N of a prior wait before it (:class:`PathEnergy`).
+    position_powers
+        P_W, W, per position of the vertex (the graph's positions, in order): the power
+        while waiting there with motors on.
     """
 
     index: int
     name: str
     paths: tuple[PathEnergy, ...]
-    power_before: float
-    power_after: float
+    position_powers: tuple[float, ...]
 
     def __post_init__(self) -> None:
         if not self.paths:
             raise ValueError(f"vertex {self.name!r}: energy data needs at least one path")
+        if not self.position_powers:
+            raise ValueError(f"vertex {self.name!r}: energy data needs at least one position")
 
     @classmethod
     def single(
@@ -79,11 +86,40 @@ class VertexEnergy:
         source: str,
         fit: FitResult | None = None,
     ) -> VertexEnergy:
-        """A vertex with one movement into it (the thesis's vertex)."""
+        """A vertex with one movement into it and one position (the thesis's vertex)."""
         path = PathEnergy(
-            0, "", profile, tuple(cuts), profile.linearisation_error(cuts), source, fit
+            0,
+            "",
+            profile,
+            tuple(cuts),
+            profile.linearisation_error(cuts),
+            source,
+            power_before,
+            fit,
         )
-        return cls(index, name, (path,), power_before, power_after)
+        return cls(index, name, (path,), (power_after,))
+
+    @property
+    def power_before(self) -> float:
+        """P_N, W, of a vertex whose paths share it (``ValueError`` where it depends on the
+        path chosen)."""
+        prices = {p.power_before for p in self.paths}
+        if len(prices) != 1:
+            raise ValueError(
+                f"vertex {self.name!r}: its prior wait's power depends on the path chosen "
+                "(paths[path].power_before)"
+            )
+        return prices.pop()
+
+    @property
+    def power_after(self) -> float:
+        """P_W, W, of a vertex with one position (``ValueError`` with several)."""
+        if len(self.position_powers) != 1:
+            raise ValueError(
+                f"vertex {self.name!r} has {len(self.position_powers)} positions: take the "
+                "chosen one (position_powers[position])"
+            )
+        return self.position_powers[0]
 
     def _only(self) -> PathEnergy:
         if len(self.paths) != 1:
@@ -236,6 +272,7 @@ def _alternative_energy(
                 tuple(cuts),
                 profile.linearisation_error(cuts),
                 "fit" if fit else "profile",
+                prior_wait_power(graph, gv, gp),
                 fit,
             )
         )
@@ -245,9 +282,16 @@ def _alternative_energy(
         index=gv.index,
         name=gv.name,
         paths=tuple(paths),
-        power_before=float(gv.power_before or 0.0),
-        power_after=float(gv.positions[0].power or 0.0),
+        position_powers=tuple(float(p.power or 0.0) for p in gv.positions),
     )
+
+
+def prior_wait_power(graph: CellGraph, gv: GraphVertex, path: GraphPath) -> float:
+    """P_N of ``gv`` entered by ``path``, W: the vertex's ``wait_power.before`` if given,
+    else the power at the position the path leaves (the robot waits there)."""
+    if gv.power_before is not None:
+        return float(gv.power_before)
+    return float(graph.vertices[path.tail].positions[path.tail_position].power or 0.0)
 
 
 def _with_cuts(
@@ -268,19 +312,6 @@ def _with_cuts(
         source,
         fit,
     )
-
-
-def waiting_powers(
-    graph: CellGraph, energy: Mapping[int, VertexEnergy]
-) -> dict[int, tuple[float, float]]:
-    """(P_N, P_W) in W per vertex, dummies included (they wait at the last vertex's pose)."""
-    out: dict[int, tuple[float, float]] = {}
-    for robot in graph.robots:
-        last = energy[robot.vertices[-1]]
-        out[robot.dummy] = (last.power_after, last.power_after)
-        for i in robot.vertices:
-            out[i] = (energy[i].power_before, energy[i].power_after)
-    return out
 
 
 def speed_map(cell: Cell, vertex: Vertex | Path) -> SpeedDurationMap | None:
@@ -314,51 +345,29 @@ class IdleOption:
 
 def idle_options(
     graph: CellGraph, energy: Mapping[int, VertexEnergy]
-) -> dict[int, list[IdleOption]]:
-    """Idle modes each vertex may spend its W phase in, motors-on first.
+) -> dict[tuple[int, int], list[IdleOption]]:
+    """Idle modes each (vertex, position) may spend its W phase in, motors-on first.
 
-    Only vertices of robots that declare ``idle_modes`` appear.  A mode's power is the
-    robot's default unless the vertex's ``idle_power`` overrides it; ``null`` forbids the
-    mode at that vertex.
-    """
-    cell = graph.cell
-    out: dict[int, list[IdleOption]] = {}
-    for robot_cycle, robot in zip(graph.robots, cell.robots, strict=True):
-        if not robot.idle_modes or robot_cycle.alternative:
-            continue
-        for i, vertex in zip(robot_cycle.vertices, robot.vertices, strict=True):
-            options = [IdleOption(MOTORS_ON, 0.0, energy[i].power_after)]
-            for mode in robot.idle_modes:
-                power = robot.idle_mode_power(vertex, mode.name)
-                if power is not None:
-                    options.append(IdleOption(mode.name, mode.min_idle, float(power)))
-            if len(options) > 1:
-                out[i] = options
-    return out
-
-
-def position_idle_options(graph: CellGraph) -> dict[tuple[int, int], list[IdleOption]]:
-    """Idle modes per (vertex, position) of robots with alternatives, motors-on first.
-
-    A mode's power is the robot's default, overridden by the vertex's ``idle_power`` and
-    then by the position's; ``null`` forbids it there.  Only robots with ``idle_modes``.
+    Only robots that declare ``idle_modes`` appear, and only where a mode is allowed.
+    Motors on draws the position's P_W by ``energy``; a mode's power is the robot's
+    default, overridden by the vertex's ``idle_power`` and then by the position's; ``null``
+    forbids the mode there.  A vertex without declared positions has its one position 0.
     """
     cell = graph.cell
     out: dict[tuple[int, int], list[IdleOption]] = {}
     for robot_cycle, robot in zip(graph.robots, cell.robots, strict=True):
-        if not robot.idle_modes or not robot_cycle.alternative:
+        if not robot.idle_modes:
             continue
         for i, vertex in zip(robot_cycle.vertices, robot.vertices, strict=True):
-            gv = graph.vertices[i]
-            for gp in gv.positions:
-                position = vertex.positions[gp.index] if vertex.positions else None
-                options = [IdleOption(MOTORS_ON, 0.0, float(gp.power or 0.0))]
+            for q, motors_on in enumerate(energy[i].position_powers):
+                position = vertex.positions[q] if vertex.positions else None
+                options = [IdleOption(MOTORS_ON, 0.0, motors_on)]
                 for mode in robot.idle_modes:
                     power = robot.idle_mode_power(vertex, mode.name, position)
                     if power is not None:
                         options.append(IdleOption(mode.name, mode.min_idle, float(power)))
                 if len(options) > 1:
-                    out[(i, gp.index)] = options
+                    out[(i, q)] = options
     return out
 
 

@@ -1,29 +1,28 @@
 """Alternative positions, paths and orders (Bukata et al. 2017) in both MILPs.
 
-Only robots with alternatives (``RobotCycle.alternative``) get these variables and
-constraints; every other robot keeps the thesis's fixed chain, so cells without
-alternatives build exactly the models they always did.  Notation (``docs/model.md``,
-section *Alternatives*): x_iq picks position q of vertex i, y_it path t into i, and
-w_ji = sum of y_it over the paths t of i leaving j (j immediately precedes i).
+The families here bind only what a robot chooses: the selection rules, the subtour cuts
+and the compatible positions have no rows for a robot that does not choose (its
+selections are the constant 1), so a cell without alternatives builds exactly the
+thesis's models.  The families written once for k alternatives (chains, durations,
+tangents, waits, collisions) are in :mod:`~robocell_cli.milp.constraints`.
+
+Notation (``docs/model.md``, section *Alternatives*): x_iq picks position q of vertex i,
+y_it path t into i, and w_ji = sum of y_it over the paths t of i leaving j (j immediately
+precedes i).
 """
 
 from __future__ import annotations
 
 import itertools
-from collections.abc import Mapping, Sequence
 
 from robocell_cli.cell.graph import (
     CellGraph,
     RobotCycle,
     compatible_position_pairs,
 )
-from robocell_cli.milp.constraints import IdleOptionLike, idle_split, successions
+from robocell_cli.milp.constraints import successions
 from robocell_cli.milp.model import Expr, LinearModel, total
-from robocell_cli.milp.variables import (
-    ChoiceVariables,
-    Frame,
-    ScheduleVariables,
-)
+from robocell_cli.milp.variables import ChoiceVariables
 
 
 def alternative_robots(graph: CellGraph) -> list[RobotCycle]:
@@ -109,104 +108,6 @@ def subtour_cuts(model: LinearModel, graph: CellGraph, choices: ChoiceVariables)
                     continue
                 names = ",".join(graph.vertices[k].name for k in subset)
                 model.add_le(f"subtour[{names}]", total(w[a] for a in arcs), float(size - 1))
-
-
-def waiting_energy(
-    model: LinearModel,
-    graph: CellGraph,
-    xs: ScheduleVariables,
-    choices: ChoiceVariables,
-    frame: Frame,
-    idle: Mapping[tuple[int, int], Sequence[IdleOptionLike]],
-) -> dict[int, Expr]:
-    """Waiting energy of alternative robots by chosen position and path (energy MILP).
-
-    (A13) W phase: ``dw_i + dc_i = sum_q u_iq``, ``dw_min_i*x_iq <= u_iq <= L_i*x_iq`` with
-    ``L_i = min(omega, max_stay_i)``, energy ``sum_q P_iq*u_iq``; with idle modes m > 0 at
-    position q, binaries z_iqm with ``sum_m z_iqm <= x_iq``, ``min_idle_m*z_iqm <= u_iqm <=
-    L_i*z_iqm``, motors-on time ``u_iq0 <= L_i*(x_iq - sum_m z_iqm)`` (no binary), energy
-    ``sum_m P_iqm*u_iqm``.  The base mode (no binary) is the cheapest of motors on and the
-    modes with ``min_idle_m <= dw_min_i`` (always allowed); binaries only for the modes
-    cheaper than it that need a longer stay but no more than L_i (the others are dominated
-    or impossible).
-    (A14) prior wait: ``dn_i = sum_t n_it``, ``n_it <= omega*y_it``, energy
-    ``sum_t P(tail position of t)*n_it`` (P_N of a vertex with ``wait_power`` is that).
-    (A15) the dummy waits at the closing vertex c's chosen position:
-    ``dw_d = sum_q u_dq``, ``u_dq <= omega*x_cq``, energy ``sum_q P_cq*u_dq``.
-    Returns the complete waiting energy of each vertex of these robots (dummies included).
-    """
-    out: dict[int, Expr] = {}
-    period = frame.period
-    for robot in alternative_robots(graph):
-        for i in robot.vertices:
-            v = graph.vertices[i]
-            x = xs.vertices[i]
-            cost = Expr()
-            # W phase by position (and idle mode); L = min(omega, max_stay) and the minimal
-            # post-wait bound each position's share (implied bounds, the perspective of
-            # dw_min <= dw + dc <= L)
-            limit = min(period, v.max_stay) if v.max_stay is not None else period
-            low = 0.0 if v.is_entity else v.dw_min
-            stay_parts: list[Expr] = []
-            for pos in v.positions:
-                sel = choices.position[(i, pos.index)]
-                tag = f"{v.name},{pos.index}"
-                options = idle.get((i, pos.index))
-                if not options and len(v.positions) == 1:
-                    stay_parts.append(x.post_wait + x.complementary_wait)
-                    cost = cost + (x.post_wait + x.complementary_wait) * float(pos.power or 0.0)
-                    continue
-                split = idle_split(model, tag, options, sel, low, limit, float(pos.power or 0.0))
-                if split.base_mode is not None:
-                    choices.base_mode[(i, pos.index)] = split.base_mode
-                for mode, pair in split.picks.items():
-                    choices.idle[(i, pos.index, mode)] = pair
-                share = split.share
-                cost = cost + split.cost
-                if low > 0:
-                    model.add_le(f"stay_min[{tag}]", sel * low, share)
-                stay_parts.append(share)
-            if len(v.positions) > 1 or any((i, q) in idle for q in range(len(v.positions))):
-                model.add_eq(
-                    f"stay_split[{v.name}]", x.post_wait + x.complementary_wait, total(stay_parts)
-                )
-            # prior wait by path
-            if v.prior_wait:
-                if v.power_before is not None or len(v.paths) == 1:
-                    p0 = v.paths[0]
-                    before = v.power_before
-                    if before is None:
-                        before = graph.vertices[p0.tail].positions[p0.tail_position].power
-                    cost = cost + x.prior_wait * float(before or 0.0)
-                else:
-                    parts = []
-                    for p in v.paths:
-                        n = model.add_var(f"prior[{v.name},{p.index}]", 0.0, period)
-                        model.add_le(
-                            f"prior_max[{v.name},{p.index}]", n, choices.path[(i, p.index)] * period
-                        )
-                        tail_power = graph.vertices[p.tail].positions[p.tail_position].power
-                        cost = cost + n * float(tail_power or 0.0)
-                        parts.append(Expr.of(n))
-                    model.add_eq(f"prior_split[{v.name}]", x.prior_wait, total(parts))
-            out[i] = cost
-        # the dummy waits where the closing vertex's chosen position is
-        closing = graph.vertices[robot.vertices[-1]]
-        d = xs.vertices[robot.dummy]
-        if len(closing.positions) == 1:
-            out[robot.dummy] = d.post_wait * float(closing.positions[0].power or 0.0)
-        else:
-            cost = Expr()
-            parts = []
-            for pos in closing.positions:
-                u = model.add_var(f"initial_wait[{robot.name},{pos.index}]", 0.0, period)
-                sel = choices.position[(closing.index, pos.index)]
-                model.add_le(f"initial_wait_max[{robot.name},{pos.index}]", u, sel * period)
-                cost = cost + u * float(pos.power or 0.0)
-                parts.append(Expr.of(u))
-            model.add_eq(f"initial_wait_split[{robot.name}]", d.post_wait, total(parts))
-            out[robot.dummy] = cost
-    return out
 
 
 def compatible_positions(model: LinearModel, graph: CellGraph, choices: ChoiceVariables) -> None:

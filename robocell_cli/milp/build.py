@@ -6,17 +6,12 @@ what is different between the two models is only the :class:`~.variables.Frame`.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Literal
 
 from robocell_cli.cell.graph import CellGraph, Resolution
-from robocell_cli.energy.sources import (
-    EnergyModel,
-    idle_options,
-    position_idle_options,
-    waiting_powers,
-)
+from robocell_cli.energy.sources import EnergyModel, idle_options
 from robocell_cli.milp import alternatives as alt
 from robocell_cli.milp import constraints as c
 from robocell_cli.milp.model import LinearModel
@@ -81,11 +76,10 @@ def _common_constraints(
     c.links(model, graph, xs, frame)
     c.stay_limits(model, graph, xs, frame)
     c.collision_resolutions(model, graph, xs, frame, resolutions, collision_big_m)
-    if graph.has_alternatives:
-        choices = xs.choices
-        alt.selection_rules(model, graph, choices)
-        alt.subtour_cuts(model, graph, choices)
-        alt.compatible_positions(model, graph, choices)
+    # what a robot chooses (no rows for a robot that does not)
+    alt.selection_rules(model, graph, xs.choices)
+    alt.subtour_cuts(model, graph, xs.choices)
+    alt.compatible_positions(model, graph, xs.choices)
 
 
 def _collision_big_m(period: float, gap: float) -> float:
@@ -119,44 +113,30 @@ def build_energy_milp(
     """The energy MILP (3.27)-(3.49) at a fixed cycle time ``omega`` (s).
 
     Everything it needs of the energy is read here from ``energy`` (one object, whoever
-    builds the model): each real vertex's tangents of its energy profile (3.37), each
-    vertex's waiting powers (P_N, P_W) in W (dummies included), the power-saving modes'
-    options; for robots with alternatives each (vertex, path)'s tangents and each
-    (vertex, position)'s idle modes.
+    builds the model): each (vertex, path)'s tangents of its energy profile (3.37, A12) and
+    P_N, each (vertex, position)'s P_W and idle modes, in W (the dummies wait at their
+    robot's last vertex's).
     """
-    vertices = energy.vertices
-    return _energy_milp(
-        graph,
-        omega,
-        waiting_powers(graph, vertices),
-        resolutions,
-        idle_options(graph, vertices),
-        {(i, pe.index): pe.cuts for i, ve in vertices.items() for pe in ve.paths},
-        position_idle_options(graph),
-    )
-
-
-def _energy_milp(
-    graph: CellGraph,
-    omega: float,
-    powers: Mapping[int, tuple[float, float]],
-    resolutions: Iterable[Resolution],
-    idle: Mapping[int, Sequence[c.IdleOptionLike]],
-    path_cuts: Mapping[tuple[int, int], Sequence[c.TangentCut]],
-    position_idle: Mapping[tuple[int, int], Sequence[c.IdleOptionLike]],
-) -> BuiltModel:
     if omega <= 0:
         raise ValueError(f"cycle time must be positive, got {omega} s")
+    vertices = energy.vertices
     model = LinearModel(f"energy[{graph.cell.name}@{omega:g}s]")
     frame = Frame(omega=omega)
     xs = add_schedule_variables(model, graph, frame, with_energy=True)
     resolutions = tuple(resolutions)
     big_m = _collision_big_m(omega, graph.safety_gap)
     _common_constraints(model, graph, xs, frame, resolutions, big_m)
-    c.energy_tangents(model, graph, xs, path_cuts)
-    idle_energy = c.idle_mode_choice(model, graph, xs, frame, idle)
-    wait_energy = {}
-    if graph.has_alternatives:
-        wait_energy = alt.waiting_energy(model, graph, xs, xs.choices, frame, position_idle)
-    energy_objective(model, graph, xs, powers, idle_energy, wait_energy)
+    c.energy_tangents(
+        model, graph, xs, {(i, p.index): p.cuts for i, ve in vertices.items() for p in ve.paths}
+    )
+    wait_energy = c.waiting_energy(
+        model,
+        graph,
+        xs,
+        frame,
+        {(i, q): w for i, ve in vertices.items() for q, w in enumerate(ve.position_powers)},
+        {(i, p.index): p.power_before for i, ve in vertices.items() for p in ve.paths},
+        idle_options(graph, vertices),
+    )
+    energy_objective(model, graph, xs, wait_energy)
     return BuiltModel("energy", model, xs, frame, resolutions)

@@ -11,7 +11,14 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Protocol
 
-from robocell_cli.cell.graph import CellGraph, GraphLink, Resolution, RobotCycle, canonical_cuts
+from robocell_cli.cell.graph import (
+    CellGraph,
+    GraphLink,
+    GraphVertex,
+    Resolution,
+    RobotCycle,
+    canonical_cuts,
+)
 from robocell_cli.milp.model import Expr, LinearModel, Var, total
 from robocell_cli.milp.variables import (
     ChoiceVariables,
@@ -482,35 +489,119 @@ def idle_split(
     return IdleSplit(share + base_time, cost + base_time * power, base_mode, picks)
 
 
-def idle_mode_choice(
+def waiting_energy(
     model: LinearModel,
     graph: CellGraph,
     xs: ScheduleVariables,
     frame: Frame,
-    options: Mapping[int, Sequence[IdleOptionLike]],
+    position_powers: Mapping[tuple[int, int], float],
+    prior_powers: Mapping[tuple[int, int], float],
+    idle: Mapping[tuple[int, int], Sequence[IdleOptionLike]],
 ) -> dict[int, Expr]:
-    """Idle modes of the W phase of each vertex with modes (energy MILP): :func:`idle_split`
-    over ``dw_i + dc_i``, the stay at most ``L = min(omega, max_stay_i)`` long.
+    """The energy of every vertex's waits (energy MILP), one rule for a vertex's one
+    position and path and for k alternatives: the waiting terms of the objective.
 
-    Returns the W-phase energy expression of each vertex with modes (it replaces
-    ``P_W_i*(dw_i + dc_i)``); each mode's binary is in ``xs.idle``, the base mode in
-    ``xs.idle_base``.
+    One position without idle modes, the thesis's (3.27): ``P_W_i*(dw_i + dc_i)``, and a
+    prior wait ``P_N_i*dn_i``; a dummy's initial wait at its robot's last vertex's P_W.
+    With idle modes or k > 1 positions, (A13) (Bukata et al.): the W phase is split by
+    position, ``dw_i + dc_i = sum_q u_iq`` with each share an :func:`idle_split` at
+    position q's power (its selection x_iq; the constant 1 for the only one), bounded by
+    ``dw_min_i*x_iq <= u_iq <= L_i*x_iq``, ``L_i = min(omega, max_stay_i)`` (at one
+    position the lower bound repeats (3.32): it is kept for a robot that chooses and left
+    out for one that does not, which keeps both kinds of cell's models as they were
+    measured and captured; docs/model.md, Power-saving modes).  (A14) a prior wait whose
+    price depends on the path chosen (P_N at the position the path leaves):
+    ``dn_i = sum_t n_it``, ``n_it <= omega*y_it``, energy ``sum_t P_it*n_it``.  (A15) a
+    dummy's wait at the closing vertex c's chosen position: ``dw_d = sum_q u_dq``,
+    ``u_dq <= omega*x_cq``, energy ``sum_q P_cq*u_dq``.
+
+    ``position_powers`` holds P_W per (vertex, position), ``prior_powers`` P_N per
+    (vertex, path), ``idle`` the modes per (vertex, position) that has any.  The idle picks
+    go to ``xs.choices.idle``, each stay's base mode to ``xs.choices.base_mode``.  Returns
+    each vertex's complete waiting energy (dummies included).
     """
-    energy: dict[int, Expr] = {}
-    for i, opts in options.items():
-        v = graph.vertices[i]
-        x = xs.vertices[i]
-        period = frame.period
-        longest = min(period, v.max_stay) if v.max_stay is not None else period
-        shortest = 0.0 if v.is_entity else v.dw_min
-        split = idle_split(model, v.name, opts, Expr.of(1.0), shortest, longest, opts[0].power)
-        model.add_eq(f"idle_split[{v.name}]", split.share, x.post_wait + x.complementary_wait)
+    out: dict[int, Expr] = {}
+    choices = xs.choices
+    period = frame.period
+    for robot in graph.robots:
+        for i in robot.vertices:
+            v = graph.vertices[i]
+            out[i] = _stay_energy(model, v, xs, frame, position_powers, idle)
+            x = xs.vertices[i]
+            if not v.prior_wait:
+                continue
+            prices = {prior_powers[(i, p.index)] for p in v.paths}
+            if len(prices) == 1:
+                out[i] = out[i] + x.prior_wait * prices.pop()
+                continue
+            parts = []
+            for p in v.paths:
+                n = model.add_var(f"prior[{v.name},{p.index}]", 0.0, period)
+                model.add_le(
+                    f"prior_max[{v.name},{p.index}]", n, choices.path[(i, p.index)] * period
+                )
+                out[i] = out[i] + n * prior_powers[(i, p.index)]
+                parts.append(Expr.of(n))
+            model.add_eq(f"prior_split[{v.name}]", x.prior_wait, total(parts))
+        # the dummy waits where the closing vertex's chosen position is
+        closing = graph.vertices[robot.vertices[-1]]
+        d = xs.vertices[robot.dummy]
+        if len(closing.positions) == 1:
+            out[robot.dummy] = d.post_wait * position_powers[(closing.index, 0)]
+            continue
+        cost = Expr()
+        parts = []
+        for pos in closing.positions:
+            u = model.add_var(f"initial_wait[{robot.name},{pos.index}]", 0.0, period)
+            sel = choices.position[(closing.index, pos.index)]
+            model.add_le(f"initial_wait_max[{robot.name},{pos.index}]", u, sel * period)
+            cost = cost + u * position_powers[(closing.index, pos.index)]
+            parts.append(Expr.of(u))
+        model.add_eq(f"initial_wait_split[{robot.name}]", d.post_wait, total(parts))
+        out[robot.dummy] = cost
+    return out
+
+
+def _stay_energy(
+    model: LinearModel,
+    v: GraphVertex,
+    xs: ScheduleVariables,
+    frame: Frame,
+    position_powers: Mapping[tuple[int, int], float],
+    idle: Mapping[tuple[int, int], Sequence[IdleOptionLike]],
+) -> Expr:
+    """The W phase's energy of vertex ``v`` (:func:`waiting_energy`, (3.27) and (A13))."""
+    i = v.index
+    x = xs.vertices[i]
+    stay = x.post_wait + x.complementary_wait
+    several = len(v.positions) > 1
+    if not several and (i, 0) not in idle:
+        return stay * position_powers[(i, 0)]
+    choices = xs.choices
+    period = frame.period
+    # L = min(omega, max_stay) and the minimal post-wait bound each position's share (implied
+    # bounds, the perspective of dw_min <= dw + dc <= L)
+    longest = min(period, v.max_stay) if v.max_stay is not None else period
+    shortest = 0.0 if v.is_entity else v.dw_min
+    cost = Expr()
+    shares: list[Expr] = []
+    for pos in v.positions:
+        q = pos.index
+        selected = choices.position[(i, q)]
+        tag = f"{v.name},{q}" if several else v.name
+        split = idle_split(
+            model, tag, idle.get((i, q)), selected, shortest, longest, position_powers[(i, q)]
+        )
+        if split.base_mode is not None:
+            choices.base_mode[(i, q)] = split.base_mode
         for mode, pair in split.picks.items():
-            xs.idle[(i, mode)] = pair
-        assert split.base_mode is not None
-        xs.idle_base[i] = split.base_mode
-        energy[i] = split.cost
-    return energy
+            choices.idle[(i, q, mode)] = pair
+        if shortest > 0 and (several or v.chooses):
+            model.add_le(f"stay_min[{tag}]", selected * shortest, split.share)
+        cost = cost + split.cost
+        shares.append(split.share)
+    model.add_eq(f"stay_split[{v.name}]", stay, total(shares))
+    return cost
 
 
 class IdleOptionLike(Protocol):

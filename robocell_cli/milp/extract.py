@@ -5,17 +5,16 @@ from __future__ import annotations
 from dataclasses import replace
 
 from robocell_cli.cell.graph import CellGraph
-from robocell_cli.energy.sources import (
-    MOTORS_ON,
-    VertexEnergy,
-    idle_options,
-    position_idle_options,
-    speed_map,
-)
+from robocell_cli.energy.sources import MOTORS_ON, VertexEnergy, idle_options, speed_map
 from robocell_cli.milp.build import BuiltModel
 from robocell_cli.milp.result import SolveResult
 from robocell_cli.schedule import RobotSchedule, Schedule, ScheduledVertex
-from robocell_cli.schedule.energy import chosen_draw, robot_energy, vertex_energy
+from robocell_cli.schedule.energy import (
+    chosen_draw,
+    resting_power,
+    robot_energy,
+    vertex_energy,
+)
 from robocell_cli.schedule.model import resolution_entry
 
 
@@ -39,7 +38,7 @@ def read_schedule(
     energy: dict[int, VertexEnergy] | None,
 ) -> Schedule:
     """The schedule of a solution; energies from ``energy`` where known (else ``None``)."""
-    idle = idle_options(graph, energy) if energy is not None else None
+    idle = idle_options(graph, energy) if energy is not None else {}
     values = result.values
     omega = cycle_time_of(built, result)
     scale = omega if built.frame.tau is not None else 1.0
@@ -49,7 +48,6 @@ def read_schedule(
         return _clean(values[var.index] * scale)  # type: ignore[attr-defined]
 
     choices = built.variables.choices
-    position_idle = position_idle_options(graph)
 
     def chosen(kind: str, i: int, count: int) -> int:
         # the selection with the largest value (binaries: the one at 1)
@@ -64,39 +62,25 @@ def read_schedule(
         dummy = built.variables.vertices[robot.dummy]
         scheduled = []
         vertex_energies: list[float | None] = []
-        path_of = {
-            i: chosen("path", i, len(graph.vertices[i].paths))
-            for i in robot.vertices
-            if robot.alternative
-        }
+        path_of = {i: chosen("path", i, len(graph.vertices[i].paths)) for i in robot.vertices}
         successor_of = {graph.vertices[i].paths[t].tail: i for i, t in path_of.items()}
         for i in robot.vertices:
             xs = built.variables.vertices[i]
             gv = graph.vertices[i]
             movement = val(xs.movement)
-            vertex = cell.find_vertex(gv.name)
+            t = path_of[i]
+            q = chosen("position", i, len(gv.positions))
+            mapping = speed_map(cell, cell.find_vertex(gv.name).movement_data(gv.paths[t].label))
+            base = choices.base_mode.get((i, q), MOTORS_ON)
+            idle_mode = None if base == MOTORS_ON else base
+            for (index, pos, mode), (pick, _time) in choices.idle.items():
+                if index == i and pos == q and values[pick.index] > 0.5:
+                    idle_mode = mode
+            # a schedule names the alternatives of a robot that chooses (schedule format)
             position = path = successor = None
-            idle_mode = None
             if robot.alternative:
-                t = path_of[i]
-                q = chosen("position", i, len(gv.positions))
                 path, position = gv.paths[t].label, gv.positions[q].name
                 successor = graph.vertices[successor_of[i]].name
-                data = vertex if vertex.paths is None else vertex.paths[t]
-                mapping = speed_map(cell, data)
-                base = choices.base_mode.get((i, q), MOTORS_ON)
-                idle_mode = None if base == MOTORS_ON else base
-                for (index, pos, mode), (pick, _time) in choices.idle.items():
-                    if index == i and pos == q and values[pick.index] > 0.5:
-                        idle_mode = mode
-            else:
-                mapping = speed_map(cell, vertex)
-                if idle is not None and i in built.variables.idle_base:
-                    base = built.variables.idle_base[i]
-                    idle_mode = None if base == MOTORS_ON else base
-                    for (index, mode), (pick, _time) in built.variables.idle.items():
-                        if index == i and values[pick.index] > 0.5:
-                            idle_mode = mode
             if mapping is None:
                 speed = cell.speed_limits.max
             else:
@@ -117,8 +101,8 @@ def read_schedule(
             )
             if energy is not None and i in energy:
                 ve = energy[i]
-                draw = chosen_draw(graph, i, ve, sv, idle or {}, position_idle)
-                source = ve.paths[path_of.get(i, 0)].source
+                draw = chosen_draw(graph, i, ve, sv, idle)
+                source = ve.paths[path_of[i]].source
                 sv = replace(
                     sv,
                     energy=vertex_energy(sv, draw),
@@ -130,11 +114,7 @@ def read_schedule(
         initial_wait = val(dummy.post_wait)
         resting = None
         if energy is not None:
-            last = graph.vertices[robot.vertices[-1]]
-            resting = energy[last.index].power_after
-            if robot.alternative:
-                name = scheduled[-1].position or ""
-                resting = float(last.position(name).power or 0.0)
+            resting = resting_power(graph, robot.index, scheduled[-1], energy)
         robots.append(
             RobotSchedule(
                 name=robot.name,

@@ -84,13 +84,9 @@ class ScheduleVariables:
     vertices: list[VertexVariables]
     order: dict[Resolution, Var]
     """x_k per collision resolution (binary anchored; integer shift in free cycles)."""
-    idle: dict[tuple[int, str], tuple[Var, Var]] = field(default_factory=dict)
-    """(vertex, idle mode) -> (pick binary, time in the mode) where modes exist."""
-    idle_base: dict[int, str] = field(default_factory=dict)
-    """vertex -> the idle mode its W phase uses when no binary picks another."""
     choices: ChoiceVariables = field(default_factory=lambda: ChoiceVariables())
-    """The selections of positions and paths (empty tables for a cell without
-    alternatives), created with the other variables."""
+    """The selections of positions and paths (the constant 1 for a vertex's only one),
+    created with the other variables, and the idle modes' picks."""
 
 
 @dataclass
@@ -104,9 +100,11 @@ class ChoiceVariables:
     binaries: dict[tuple[str, int, int], Var] = field(default_factory=dict)
     """The binary behind each non-constant selection, by (kind, vertex, index)."""
     idle: dict[tuple[int, int, str], tuple[Var, Var]] = field(default_factory=dict)
-    """(vertex, position, mode) -> (pick binary, time in the mode), energy MILP."""
+    """(vertex, position, mode) -> (pick binary, time in the mode), energy MILP, where a
+    stay has modes."""
     base_mode: dict[tuple[int, int], str] = field(default_factory=dict)
-    """(vertex, position) -> the idle mode used when no binary picks another (A13)."""
+    """(vertex, position) -> the idle mode used when no binary picks another (A13), where
+    a stay has modes."""
 
     def selected(self, index: int, choice: Choice) -> Expr:
         """The selection expression of a zone side's alternative (1 for none)."""
@@ -131,9 +129,10 @@ def _select(
 
 
 def add_choice_variables(model: LinearModel, graph: CellGraph) -> ChoiceVariables:
-    """x_iq in {0, 1} per position and y_it in {0, 1} per path of alternative robots."""
+    """x_iq in {0, 1} per position and y_it in {0, 1} per path of every real vertex: a
+    binary where it has several, the constant 1 for its only one (no variable)."""
     xs = ChoiceVariables()
-    for robot in (r for r in graph.robots if r.alternative):
+    for robot in graph.robots:
         for i in robot.vertices:
             v = graph.vertices[i]
             for q, e in enumerate(_select(model, xs, "position", i, len(v.positions), v.name)):

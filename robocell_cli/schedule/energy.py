@@ -10,7 +10,6 @@ energy is the sum over robots, and it is the integral of :func:`power_curve`.
 
 from __future__ import annotations
 
-import contextlib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
@@ -23,7 +22,6 @@ from robocell_cli.energy.sources import (
     VertexEnergy,
     idle_option,
     idle_options,
-    position_idle_options,
 )
 from robocell_cli.schedule.model import Schedule, ScheduledVertex
 from robocell_cli.schedule.timeline import cycle_of, time_tolerance, wrap
@@ -91,28 +89,20 @@ def total_energy(schedule: Schedule) -> float | None:
     return total
 
 
-def idle_power(ve: VertexEnergy, options: Sequence[IdleOption] | None, mode: str | None) -> float:
-    """P_W of a vertex in idle ``mode`` (motors on for ``None``), W.
+def idle_power(
+    ve: VertexEnergy, position: int, options: Sequence[IdleOption] | None, mode: str | None
+) -> float:
+    """P_W of a vertex at ``position`` (index) in idle ``mode`` (motors on for ``None``), W.
 
-    A mode the vertex does not allow (the checker reports it) draws the motors-on P_W.
+    A mode the vertex does not allow there (the checker reports it) draws the motors-on P_W.
     """
-    if mode is None or options is None:
-        return ve.power_after
+    motors_on = ve.position_powers[position]
+    if mode is None or not options:
+        return motors_on
     try:
         return idle_option(list(options), mode).power
     except KeyError:
-        return ve.power_after
-
-
-def measured_draw(
-    ve: VertexEnergy, sv: ScheduledVertex, options: Sequence[IdleOption] | None
-) -> VertexDraw:
-    """What ``sv`` draws by the energy model ``ve`` (its profile and waiting powers)."""
-    return VertexDraw(
-        movement_energy=float(ve.profile(sv.movement)),
-        power_before=ve.power_before,
-        power_after=idle_power(ve, options, sv.idle_mode),
-    )
+        return motors_on
 
 
 def chosen_draw(
@@ -120,49 +110,36 @@ def chosen_draw(
     index: int,
     ve: VertexEnergy,
     sv: ScheduledVertex,
-    idle: Mapping[int, Sequence[IdleOption]],
-    position_idle: Mapping[tuple[int, int], Sequence[IdleOption]],
+    idle: Mapping[tuple[int, int], Sequence[IdleOption]],
 ) -> VertexDraw:
-    """What ``sv`` (graph vertex ``index``) draws, by its chosen path and position when its
-    robot has alternatives: the path's profile, P_N at the path's start position (or the
-    vertex's ``wait_power.before``), P_W at the chosen position (or of its idle mode).
+    """What ``sv`` (graph vertex ``index``) draws by the energy model ``ve``, along the path
+    and at the position it takes (its one path and position unless its robot chooses): the
+    path's profile at ``sv.movement``, the path's P_N, the position's P_W (or its idle
+    mode's, ``idle`` by (vertex, position) from
+    :func:`~robocell_cli.energy.sources.idle_options`).
 
     Raises
     ------
     KeyError
-        If a vertex of a robot with alternatives names no known path or position.
+        If ``sv`` names no path or position the vertex has.
     """
     gv = graph.vertices[index]
-    if not gv.chooses:
-        return measured_draw(ve, sv, idle.get(index))
-    path = gv.path(sv.path or "")
-    position = gv.position(sv.position or "")
-    before = gv.power_before
-    if before is None:
-        before = graph.vertices[path.tail].positions[path.tail_position].power or 0.0
-    after = float(position.power or 0.0)
-    options = position_idle.get((index, position.index))
-    if sv.idle_mode is not None and options:
-        with contextlib.suppress(KeyError):  # the checker reports a mode not allowed here
-            after = idle_option(list(options), sv.idle_mode).power
+    path = gv.path(sv.path)
+    position = gv.position(sv.position).index
     return VertexDraw(
         movement_energy=float(ve.movement_profile(path.index)(sv.movement)),
-        power_before=float(before),
-        power_after=after,
+        power_before=ve.paths[path.index].power_before,
+        power_after=idle_power(ve, position, idle.get((index, position)), sv.idle_mode),
     )
 
 
 def resting_power(
-    graph: CellGraph, robot: int, schedule: Schedule, energy: Mapping[int, VertexEnergy]
+    graph: CellGraph, robot: int, closing: ScheduledVertex, energy: Mapping[int, VertexEnergy]
 ) -> float:
-    """Power of robot ``robot`` during its initial wait, W: its last vertex's P_W, at the
-    position chosen there when the robot has alternatives."""
-    rc = graph.robots[robot]
-    last = graph.vertices[rc.vertices[-1]]
-    if last.chooses:
-        name = schedule.robots[robot].vertices[-1].position or ""
-        return float(last.position(name).power or 0.0)
-    return energy[last.index].power_after
+    """Power of robot ``robot`` during its initial wait, W: P_W (motors on) of its last
+    vertex at the position ``closing`` (that vertex in the schedule) takes."""
+    last = graph.vertices[graph.robots[robot].vertices[-1]]
+    return energy[last.index].position_powers[last.position(closing.position).index]
 
 
 @dataclass(frozen=True)
@@ -194,18 +171,17 @@ def evaluate(
     KeyError
         If a vertex of the graph has no energy model or is not in the schedule.
     """
-    idle = idle_options(graph, dict(energy))
-    position_idle = position_idle_options(graph)
+    idle = idle_options(graph, energy)
     vertices: dict[str, tuple[VertexDraw, float]] = {}
     robots: dict[str, float] = {}
     for rc, rs in zip(graph.robots, schedule.robots, strict=True):
         energies: list[float | None] = []
         for i, sv in zip(rc.vertices, rs.vertices, strict=True):
-            draw = chosen_draw(graph, i, energy[i], sv, idle, position_idle)
+            draw = chosen_draw(graph, i, energy[i], sv, idle)
             e = vertex_energy(sv, draw)
             vertices[sv.name] = (draw, e)
             energies.append(e)
-        resting = resting_power(graph, rc.index, schedule, energy)
+        resting = resting_power(graph, rc.index, rs.vertices[-1], energy)
         robot = robot_energy(rs.initial_wait, energies, resting)
         assert robot is not None  # every part is known
         robots[rs.name] = robot
@@ -249,23 +225,15 @@ def power_segments(
 
     P_N during prior waits, the average movement power E(dm)/dm during movements, P_W (of
     the idle mode chosen) during post- and complementary waits, and the last vertex's P_W
-    during the initial wait.
-
-    Raises
-    ------
-    ValueError
-        If a vertex is scheduled in an idle mode its robot does not have.
+    during the initial wait (one rule with :func:`evaluate`: :func:`chosen_draw`).
     """
-    idle = idle_options(graph, dict(energy))
-    position_idle = position_idle_options(graph)
+    idle = idle_options(graph, energy)
     rc = graph.robots[robot]
     rs = schedule.robots[robot]
-    resting = resting_power(graph, robot, schedule, energy)
+    resting = resting_power(graph, robot, rs.vertices[-1], energy)
     segments = [(rs.cycle_start, rs.cycle_start + rs.initial_wait, resting)]
     for i, sv in zip(rc.vertices, rs.vertices, strict=True):
-        if sv.idle_mode is not None and i not in idle and not rc.alternative:
-            raise ValueError(f"vertex {sv.name!r} has idle mode {sv.idle_mode!r} but no modes")
-        draw = chosen_draw(graph, i, energy[i], sv, idle, position_idle)
+        draw = chosen_draw(graph, i, energy[i], sv, idle)
         m_end = sv.start + sv.movement
         segments.append((sv.start - sv.prior_wait, sv.start, draw.power_before))
         if sv.movement > 0.0:

@@ -103,8 +103,9 @@ class HardPhaseBackend(MathOptBackend):
     the run stays in that phase until it is interrupted.
 
     ``phase`` ``time``: the time MILPs (the time optimum, before any schedule exists).
-    ``search``: every energy MILP but the construction's, which has its integers fixed by
-    bounds (so a schedule exists: the search and the full MILP).  The market split's
+    ``search``: every energy MILP with collision zones but the construction's, which has
+    its integers fixed by bounds (so a schedule exists: the search and the full MILP; the
+    relaxation without zones, which runs beside the first schedule, is solved).  The market split's
     outcome is reported as ``no_solution``: nothing of it is a schedule of the cell.  The
     marker file ``$ROBOCELL_TEST_DIR/PHASE`` is written when such a solve starts.
     """
@@ -116,7 +117,8 @@ class HardPhaseBackend(MathOptBackend):
     def _hard(self, model: LinearModel, hooks: SolveHooks | None) -> bool:
         if self.phase == "time":
             return model.name.startswith("time[")
-        return model.name.startswith("energy[") and not (hooks is not None and hooks.bounds)
+        zones = any(row.name.startswith("collision_") for row in model.constraints)
+        return model.name.startswith("energy[") and zones and not (hooks and hooks.bounds)
 
     def solve(
         self, model: LinearModel, options: SolveOptions, hooks: SolveHooks | None = None

@@ -42,13 +42,14 @@ def _violated_zones(
 
 
 def default_choices(graph: CellGraph) -> dict[tuple[str, int, int], float] | None:
-    """A fixed feasible-looking choice for every robot with alternatives, or ``None``.
+    """A fixed feasible-looking choice for every robot that chooses, or ``None``.
 
     Each robot keeps its listed vertex order (when that is a cycle of allowed successions),
     at its first positions when paths join them all round, else at the positions of the
     fastest such cycle (least sum of dm_min over the chosen paths, by dynamic programming
     over the positions).  Returns (kind, vertex, index) -> 0 or 1 for every position x_iq
-    and path y_it of those robots; ``None`` when some robot's list order is not a cycle.
+    and path y_it of those robots; ``None`` when no robot chooses or some robot's list
+    order is not a cycle.
     """
     values: dict[tuple[str, int, int], float] = {}
     for robot in graph.robots:
@@ -72,7 +73,7 @@ def default_choices(graph: CellGraph) -> dict[tuple[str, int, int], float] | Non
                 values[("path", i, t)] = 1.0 if t == path.index else 0.0
             for q in range(len(v.positions)):
                 values[("position", i, q)] = 1.0 if q == path.head_position else 0.0
-    return values
+    return values or None
 
 
 def _first_position_cycle(into: list[list[GraphPath]]) -> list[GraphPath] | None:
@@ -127,7 +128,7 @@ class _Construction(_Search):
         # at a given cycle time, first the default choices (fixed order, paths and
         # positions): only the zone sides are left to the time MILP, which makes the first
         # schedule quick; the search frees the choices later, neighbourhood by neighbourhood
-        choices = default_choices(graph) if cycle is not None and graph.has_alternatives else None
+        choices = default_choices(graph) if cycle is not None else None
         if cycle is not None and choices is not None:
             # their zone sides decided greedily on the cell restricted to them (solve/greedy.py)
             greedy = greedy_zone_sides(
@@ -266,16 +267,13 @@ class _Construction(_Search):
         # the schedule's alternatives, by the master's names (as the time MILP's); the time
         # MILP's own values stay as they are for the solves after this one
         values = self.time_values
-        if choices is not None and self.graph.has_alternatives:
+        if choices:
             values = {
                 model.variables[var.index].name: choices[key]
                 for key, var in master.built.variables.choices.binaries.items()
                 if key in choices
             }
         bounds: dict[int, tuple[float, float]] = {}
-        alternatives = master.built.variables.choices
-        # the alternatives' idle modes at their base mode (A13), like the motors-on picks
-        base_picks = {pick.index for pick, _ in alternatives.idle.values()}
         for k in master.integers:
             name = model.variables[k].name
             if k in master.zone_of:
@@ -283,10 +281,8 @@ class _Construction(_Search):
                 value = _order_value(master, res, schedule, k)
                 if value is None and self._unselected(res, values):
                     value = _relaxed_order_value(master, res, schedule, k)
-            elif k in master.idle_pick:  # motors on: the time schedule's waits
+            elif k in master.idle_pick:  # every stay in its base mode (A13)
                 value = 1.0 if master.idle_pick[k] else 0.0
-            elif k in base_picks:
-                value = 0.0
             elif name in values:
                 value = float(round(values[name]))
             else:
@@ -312,7 +308,8 @@ class _Construction(_Search):
         Its bound is a lower bound on the energy (often above the full MILP's, whose
         big-M rows make a weak relaxation); its robots' energies guide the search
         (:meth:`_excess_energy`).  Returns its alternatives, energy-optimal but for the
-        collisions (for :meth:`construct_from_relaxation`), or ``None`` without a solution.
+        collisions (for :meth:`construct_from_relaxation`; empty where no robot chooses), or
+        ``None`` without a solution.
         """
         built = _energy_milp(self.graph, cycle_time, self.energy_data(), ())
         # a gap of 1e-4 is enough for the alternatives, and for the bound
@@ -322,8 +319,6 @@ class _Construction(_Search):
         self.state.raise_bound(result.bound, "relaxation without zones")
         relaxed = read_schedule(built, self.graph, result, self.energy_data())
         self.relaxed_energy = {r.name: r.energy for r in relaxed.robots}
-        if not self.graph.has_alternatives:
-            return None
         return {
             key: float(round(result.values[var.index]))
             for key, var in built.variables.choices.binaries.items()
@@ -363,7 +358,6 @@ class _Construction(_Search):
         master = self.master
         assert master is not None
         free = set(master.zone_of) | set(master.idle_pick)
-        free.update(pick.index for pick, _ in master.built.variables.choices.idle.values())
         schedule = read_schedule(master.built, master.graph, result, master.energy)
         better, _ = self.solve_neighbourhood(
             list(result.values),

@@ -106,7 +106,8 @@ def _master(
         vertices_of[k] = frozenset(found)
     zone_of = {var.index: res for res, var in built.variables.order.items()}
     idle_pick = {
-        pick.index: mode == MOTORS_ON for (_, mode), (pick, _) in built.variables.idle.items()
+        pick.index: mode == MOTORS_ON
+        for (_, _, mode), (pick, _) in built.variables.choices.idle.items()
     }
     return _Master(
         built,

@@ -78,8 +78,9 @@ class AnytimeOptions:
         beyond a few hundred integers a sub-MILP of a large cell runs into its time cap
         rather than its node limit; a model with no more integers can be freed whole).
     relaxation
-        Whether the relaxation without collision zones runs (cells with alternatives): a
-        bound, and its alternatives for a second construction.
+        Whether the relaxation without collision zones runs: a bound, its robots' energies
+        to steer the search, and (where robots choose) its alternatives for a second
+        construction.
     full_milp
         Whether the full MILP runs for the bound (else the LP relaxation's bound only, and
         the search has the whole time; for studying the search alone).

@@ -109,7 +109,7 @@ def optimise_anytime(
 
         return body
 
-    use_relaxation = options.relaxation and graph.has_alternatives
+    use_relaxation = options.relaxation
     parallel_bound = options.threads >= 2 and options.full_milp
     # with two threads the relaxation without zones runs in the bound thread, alongside the
     # first schedule's search (from the start when the cycle time is given), then the full
@@ -161,7 +161,7 @@ def optimise_anytime(
                 choices = run.relaxation_solve(
                     run.cycle_time, min(run.remaining(), RELAXATION_SHARE * options.time_limit)
                 )
-            if choices is not None and not interrupt.is_set:
+            if choices and not interrupt.is_set:  # the alternatives it chose, if any
                 run.construct_from_relaxation(choices)
         if parallel_bound:
             run.lns(run.deadline)
