@@ -100,7 +100,8 @@ def _progress_bar(total: int, show: bool) -> Iterator[Callable[[Row], None]]:
 
 
 def _run(jobs: list[Job], jobs_n: int, scheduler: str | None, show: bool) -> list[Row]:
-    from robocell_cli.studies.batch import BatchError, run_batch, run_batch_dask
+    from robocell_cli.studies.batch import BatchError, run_batch
+    from robocell_cli.studies.batch_dask import run_batch_dask
 
     with _progress_bar(len(jobs), show) as progress:
         if scheduler is not None:

@@ -87,7 +87,7 @@ def pareto(
     from robocell_cli.cell.load import load_cell
     from robocell_cli.io import is_stdout, write_atomic
     from robocell_cli.solve.options import OptimiseOptions
-    from robocell_cli.studies.experiment import pareto as sweep
+    from robocell_cli.studies.pareto import pareto as sweep
 
     # the values, and what the anytime method takes, are checked as every optimisation's
     # are (with --anytime the bound runs beside the search, as optimise --anytime does)
@@ -184,7 +184,7 @@ def _anytime_rows(
     from robocell_cli.cli.optimise import exit_anytime_interrupted
     from robocell_cli.milp.backends import quiet_native_noise
     from robocell_cli.solve.anytime import AnytimeOptions
-    from robocell_cli.studies.experiment import SweepInterrupted, pareto_anytime
+    from robocell_cli.studies.pareto import SweepInterrupted, pareto_anytime
 
     with reported_errors(file=path), quiet_native_noise():
         try:

@@ -146,7 +146,7 @@ def _any_order_except(followed_only_by: dict[str, str]) -> dict[str, list[str]]:
 
 
 def test_the_tour_check_covers_fewer_operations_than_these_orders() -> None:
-    from robocell_cli.cell.validate import MAX_TOUR_CHECK
+    from robocell_cli.cell.order_graph import MAX_TOUR_CHECK
 
     assert len(OPERATIONS) > MAX_TOUR_CHECK
 
@@ -216,7 +216,7 @@ def test_the_fast_conditions_never_refuse_an_order_that_has_a_cycle() -> None:
     graphs the exact search (dynamic programming over subsets) finds no cycle in."""
     import random
 
-    from robocell_cli.cell.validate import _has_closing_tour, _order_graph_obstacle
+    from robocell_cli.cell.order_graph import has_closing_tour, order_graph_obstacle
 
     rng = random.Random(25)
     refused = without_cycle = 0
@@ -226,8 +226,8 @@ def test_the_fast_conditions_never_refuse_an_order_that_has_a_cycle() -> None:
         successors = {
             k: {j for j in range(n) if j != k and rng.random() < density} for k in range(n)
         }
-        reason = _order_graph_obstacle(successors, [f"v{k}" for k in range(n)])
-        has_cycle = _has_closing_tour(successors, n)
+        reason = order_graph_obstacle(successors, [f"v{k}" for k in range(n)])
+        has_cycle = has_closing_tour(successors, n)
         assert reason is None or not has_cycle, (successors, reason)
         refused += reason is not None
         without_cycle += not has_cycle

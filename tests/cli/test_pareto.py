@@ -1,5 +1,5 @@
 """``robocell pareto``: progress, "wrote" lines, --solver, --time-limit and -q as
-``experiment`` has them (issue 27, item 4)."""
+``studies.pareto`` has them (issue 27, item 4)."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ from typer.testing import CliRunner
 
 from robocell_cli.cli.app import app
 from robocell_cli.cli.common import PROGRESS_SECONDS_VARIABLE
-from robocell_cli.studies import experiment
+from robocell_cli.studies import pareto as experiment
 from tests.conftest import example
 
 FIGURE = str(example("figure-2-1"))

@@ -288,7 +288,8 @@ def with_suppressed_kill(pid: int) -> None:
 
 def test_dask_scheduler_without_workers_times_out_with_a_message() -> None:
     distributed = pytest.importorskip("distributed")
-    from robocell_cli.studies.batch import BatchError, make_jobs, run_batch_dask
+    from robocell_cli.studies.batch import BatchError, make_jobs
+    from robocell_cli.studies.batch_dask import run_batch_dask
 
     with distributed.LocalCluster(n_workers=0, processes=False, dashboard_address=None) as c:
         started = time.monotonic()

@@ -24,11 +24,11 @@ from robocell_cli.studies.batch import (
     make_jobs,
     read_rows,
     run_batch,
-    run_batch_dask,
     run_job,
     to_csv,
     to_jsonl,
 )
+from robocell_cli.studies.batch_dask import run_batch_dask
 from tests.conftest import example
 
 CELLS = [str(example("figure-2-1")), str(example("turntable-handover"))]

@@ -15,7 +15,8 @@ from robocell_cli.cli.app import app
 from robocell_cli.schedule.model import Schedule
 from robocell_cli.simulators.replay import ReplaySimulator
 from robocell_cli.solve.optimise import optimise_energy, optimise_time
-from robocell_cli.studies.experiment import pareto, pareto_anytime, run_experiment, tables
+from robocell_cli.studies.experiment import run_experiment, tables
+from robocell_cli.studies.pareto import pareto, pareto_anytime
 from tests.conftest import example
 
 

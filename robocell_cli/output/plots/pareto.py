@@ -57,7 +57,7 @@ def pareto(
 ) -> Figure:
     """Energy per cycle against cycle time, e.g. for a sweep of cycle times.
 
-    A front is many results (a sweep's, e.g. :func:`robocell_cli.studies.experiment.pareto`'s
+    A front is many results (a sweep's, e.g. :func:`robocell_cli.studies.pareto.pareto`'s
     points), not one, so it takes its points rather than a result.
 
     Parameters
