@@ -35,7 +35,12 @@ from robocell_cli.milp.result import SolveStatus
 from robocell_cli.schedule import Schedule
 from robocell_cli.schedule.timeline import zones_too_close
 from robocell_cli.solve.cuts import collision_cut, learn_cut
-from robocell_cli.solve.optimise import optimise_energy, optimise_time, relaxed
+from robocell_cli.solve.optimise import (
+    optimise_energy,
+    optimise_time,
+    relaxed,
+    with_shortest_cycle,
+)
 from robocell_cli.solve.options import check_max_iterations
 from robocell_cli.solve.result import Iteration, Result, StopReason
 from robocell_cli.solve.simulator import (
@@ -354,11 +359,7 @@ def run_loop(
         timed = phase("time", None, resolutions, [], max_iterations)
         if timed.stop_reason == StopReason.COLLISION_FREE:
             shortest = timed.cycle_time
-            looped = replace(
-                looped,
-                shortest_cycle=shortest,
-                shortest_cycle_proven=timed.status == SolveStatus.OPTIMAL,
-            )
+            looped = with_shortest_cycle(looped, graph, timed)
             given = cycle / (1.0 + margin)
             if (
                 shortest is not None

@@ -25,7 +25,12 @@ from robocell_cli.milp.backends import (
     SolveOptions,
     get_backend,
 )
-from robocell_cli.milp.build import BuiltModel, build_energy_milp, build_time_milp
+from robocell_cli.milp.build import (
+    BuiltModel,
+    build_energy_milp,
+    build_time_milp,
+    cycle_time_lower_bound,
+)
 from robocell_cli.milp.extract import read_schedule
 from robocell_cli.milp.model import LinearModel, total
 from robocell_cli.milp.result import SolveResult, SolveStatus
@@ -281,13 +286,28 @@ def optimise_energy(
     outcome = finish(result)
     if result.status == SolveStatus.INFEASIBLE:
         fastest = optimise_time(graph, resolutions, solver, options, energy=energy)
-        if fastest.cycle_time is not None and fastest.status.has_solution:
-            outcome = replace(
-                outcome,
-                shortest_cycle=fastest.cycle_time,
-                shortest_cycle_proven=fastest.status == SolveStatus.OPTIMAL,
-            )
+        outcome = with_shortest_cycle(outcome, graph, fastest)
     return outcome
+
+
+def with_shortest_cycle(outcome: Result, graph: CellGraph, fastest: Result) -> Result:
+    """``outcome`` (no schedule at its cycle time) with what the time MILP ``fastest`` knows:
+    the shortest cycle time it found, whether it proved it, and a proven lower bound on
+    every cycle time, s (its bound 1/tau, at least each robot's shortest own cycle)."""
+    if fastest.cycle_time is None or not fastest.status.has_solution:
+        return outcome
+    proven = fastest.status == SolveStatus.OPTIMAL
+    bound = cycle_time_lower_bound(graph)
+    tau_bound = fastest.solve.bound  # the time MILP maximises tau = 1/omega
+    if math.isfinite(tau_bound) and tau_bound > 0:
+        bound = max(bound, 1.0 / tau_bound)
+    return replace(
+        outcome,
+        shortest_cycle=fastest.cycle_time,
+        shortest_cycle_proven=proven,
+        # never above the cycle found (solver tolerances), the cycle itself when proven
+        shortest_cycle_bound=fastest.cycle_time if proven else min(bound, fastest.cycle_time),
+    )
 
 
 def at_full_speed(graph: CellGraph) -> CellGraph:

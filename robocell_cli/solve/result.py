@@ -176,6 +176,10 @@ class Result:
     shortest_cycle_proven
         Whether :attr:`shortest_cycle` is proven the shortest (the time MILP solved to
         optimality) or only the best found within the limits.
+    shortest_cycle_bound
+        With :attr:`shortest_cycle`: a proven lower bound on the cycle time of every
+        schedule, s (the time MILP's bound, at least each robot's shortest own cycle);
+        :attr:`shortest_cycle` itself when that is proven.
     resolutions
         Collision resolutions (cuts) known at the end.
     notes
@@ -216,6 +220,7 @@ class Result:
     check: CheckReport | None = None
     shortest_cycle: float | None = None
     shortest_cycle_proven: bool = False
+    shortest_cycle_bound: float | None = None
     resolutions: tuple[Resolution, ...] = ()
     notes: tuple[str, ...] = ()
     cycle_basis: str | None = None
@@ -257,7 +262,13 @@ class Result:
             elif self.shortest_cycle is not None:
                 msg += (
                     f"; a schedule exists at {self.shortest_cycle:.6g} s, the shortest cycle "
-                    "time found within the limits (not proven the shortest)"
+                    "time found within the limits (not proven the shortest"
+                    + (
+                        ""
+                        if self.shortest_cycle_bound is None
+                        else f"; no schedule has a cycle under {self.shortest_cycle_bound:.6g} s"
+                    )
+                    + ")"
                 )
             if self.conflicts:
                 msg += "; these constraints conflict: " + "; ".join(self.conflicts)
@@ -325,6 +336,7 @@ class Result:
         if self.shortest_cycle is not None:
             doc["shortest_feasible_cycle_time"] = self.shortest_cycle
             doc["shortest_cycle_proven"] = self.shortest_cycle_proven
+            doc["shortest_cycle_lower_bound"] = _number(self.shortest_cycle_bound)
         if self.notes:
             doc["notes"] = list(self.notes)
         if self.conflicts:

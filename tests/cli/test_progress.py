@@ -46,7 +46,10 @@ def test_the_anytime_solve_logs_incumbent_bound_and_gap() -> None:
     assert result.exit_code == 0, result.output
     lines = _progress(result.stderr)
     assert lines
-    pattern = re.compile(r"^\[figure-2-1\] +[\d.]+ s  energy .* J  bound .*  gap .*  \(.+\)$")
+    # before the first schedule a bound alone (the relaxation without zones): energy "-"
+    pattern = re.compile(
+        r"^\[figure-2-1\] +[\d.]+ s  energy (?:.* J|-)  bound .*  gap .*  \(.+\)$"
+    )
     assert all(pattern.match(line) for line in lines), lines
 
 
