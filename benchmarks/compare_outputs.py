@@ -191,8 +191,22 @@ ENERGY_KEYS = {
     "energy_milp",
     "energy_evaluated",
     "energy_simulated",
+    "milp_energy",
+    "simulated_energy",
+    "energy_J",
 }
 """Keys whose numbers are energies (J)."""
+
+KILOJOULE_KEYS = {"milp_kJ", "simulated_kJ"}
+"""Keys whose numbers are energies in kJ (an experiment's tables): the same tolerance."""
+
+PERCENT_KEYS = {"difference_pct", "decrease_pct"}
+"""Keys whose numbers are percentages of one energy against another (an experiment's
+tables): within :data:`PERCENT_ATOL` points."""
+
+PERCENT_ATOL = 2 * 100 * ENERGY_RTOL
+"""Absolute tolerance of those percentages, points: each of the two energies within
+``ENERGY_RTOL`` moves their ratio by up to twice that."""
 
 CYCLE_KEYS = {"cycle_time", "simulated_cycle_time"}
 """Keys whose numbers are cycle times (s)."""
@@ -280,7 +294,10 @@ def meaning_differences(before: Any, after: Any, where: str = "") -> list[str]:
                 out.extend(differences(_masked(b), _masked(a), at))
             elif key == "robots" and isinstance(b, list) and isinstance(a, list):
                 out.extend(differences(_robot_outline(b), _robot_outline(a), at))
-            elif key in ENERGY_KEYS and _numbers(b, a):
+            elif key in PERCENT_KEYS and _numbers(b, a):
+                if abs(b - a) > PERCENT_ATOL:
+                    out.append(f"{at}: {b!r} -> {a!r} (percentage, {PERCENT_ATOL:g} points)")
+            elif key in ENERGY_KEYS | KILOJOULE_KEYS and _numbers(b, a):
                 if not math.isclose(b, a, rel_tol=ENERGY_RTOL):
                     out.append(f"{at}: {b!r} -> {a!r} (energy, {ENERGY_RTOL:.1%})")
             elif key in CYCLE_KEYS and _numbers(b, a):

@@ -267,3 +267,19 @@ def test_meaning_comparison_catches_a_real_change(
     after = {"exit": before["exit"], "output": change(json.loads(json.dumps(before["output"])))}
     changed = compare.meaning_differences(before, after)
     assert any(expected in d for d in changed), changed
+
+
+def _experiment_changed(factor: float) -> list[str]:
+    compare = _compare_outputs()
+    before = json.loads((CAPTURE / "experiment-physics-two-robots.json").read_text())
+    keys = compare.ENERGY_KEYS | compare.KILOJOULE_KEYS
+    after = {"exit": before["exit"], "output": _scaled(before["output"], keys, factor)}
+    return list(compare.meaning_differences(before, after))
+
+
+def test_meaning_comparison_reads_an_experiment_s_tables_as_energies() -> None:
+    """An experiment's table energies (J and kJ) 0.05 % apart are the same result (their
+    percentages move by well under 0.2 points); 1 % apart they are named."""
+    assert _experiment_changed(1.0005) == []
+    changed = _experiment_changed(1.01)
+    assert any("milp_kJ" in d for d in changed) and any("energy_J" in d for d in changed)

@@ -47,9 +47,7 @@ def test_the_anytime_solve_logs_incumbent_bound_and_gap() -> None:
     lines = _progress(result.stderr)
     assert lines
     # before the first schedule a bound alone (the relaxation without zones): energy "-"
-    pattern = re.compile(
-        r"^\[figure-2-1\] +[\d.]+ s  energy (?:.* J|-)  bound .*  gap .*  \(.+\)$"
-    )
+    pattern = re.compile(r"^\[figure-2-1\] +[\d.]+ s  energy (?:.* J|-)  bound .*  gap .*  \(.+\)$")
     assert all(pattern.match(line) for line in lines), lines
 
 
