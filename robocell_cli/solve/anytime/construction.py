@@ -25,6 +25,7 @@ from robocell_cli.schedule import Schedule
 from robocell_cli.schedule.timeline import (
     zones_too_close,
 )
+from robocell_cli.solve.anytime.cpsat import construct_schedule
 from robocell_cli.solve.anytime.master import _energy_milp, _order_value, _relaxed_order_value
 from robocell_cli.solve.anytime.options import RELAXATION_GAP, RELAXATION_SHARE, TIME_SHARE
 from robocell_cli.solve.anytime.search import _Search
@@ -145,6 +146,8 @@ class _Construction(_Search):
             # the restricted time MILP is the default choices' time MILP: none at this cycle
             # time (or none found in time); the time MILP chooses the alternatives
             choices = None
+        if cycle is not None and graph.has_alternatives and self._cpsat_schedule(cycle, budget):
+            return cycle
         while not self.interrupt.is_set:
             _log.debug("time loop: %d zones", len(resolutions))
             seconds = budget - time.perf_counter()
@@ -227,6 +230,22 @@ class _Construction(_Search):
             known.update(new)
             resolutions.extend(new)
         return None
+
+    def _cpsat_schedule(self, cycle: float, budget: float) -> bool:
+        """A first schedule from CP-SAT (solve/anytime/cpsat.py) within ``budget``, where
+        the default choices give none: the time MILP finds none on the field's large cells."""
+        seconds = min(budget, self.deadline) - time.perf_counter()
+        if seconds <= 0 or self.interrupt.is_set:
+            return False
+        found = construct_schedule(
+            self.graph, cycle, seconds, lambda: self.interrupt.is_set, self.options.seed
+        )
+        self.notes.extend(found.notes)
+        if found.schedule is None:
+            return False
+        self.time_schedule = found.schedule
+        self.fixed_choices = found.choices
+        return True
 
     def _greedy_solve(self, model: LinearModel, seconds: float, gap: float) -> SolveResult:
         self.energy_failed()  # missing energy data ends the run now, not after the sides
