@@ -7,14 +7,15 @@ zone sides find a schedule within minutes, and neither does CP-SAT on the whole 
 it hard (without them it solves in 1-2 s).  So the robots enter the model a few at a time
 (docs/model.md, "Anytime solve", step 1):
 
-1. **Links first.**  The first robot alone, then each next one with the robots placed so
-   far, without zones: each solve holds the orders of the robots placed before (their
-   times, positions and paths stay free) and is hinted with the last solution.
+1. **Links first.**  The robots enter :data:`ROBOTS_PER_STEP` at a time along the links
+   (:func:`insertion_order`), without zones: each solve holds the orders of the robots
+   placed before (their times, positions and paths stay free) and is hinted with the last
+   solution.
 2. **Freeing.**  Where a solve with every order held finds nothing, the held order of each
-   of the :data:`SINGLE_TRIES` robots most coupled to the new one (zones and links) is
-   freed alone, then those of the 2, 4, ... most coupled together; if none of these gives a
-   solution within its cap, the search starts again from the first robot with the next
-   seed (a different first placement).
+   of the :data:`SINGLE_TRIES` robots most coupled to the new ones (zones and links) is
+   freed alone, then those of the 2, 4, ... most coupled together, then all; if none of
+   these gives a solution within its cap, the search starts again from the first robots
+   with the next seed (a different first placement).
 3. **Zones last.**  With every robot placed and its order held, the zones are added (with
    every order held they take under a second on the field's cells), freeing orders as in
    2. where they do not fit.
@@ -280,6 +281,9 @@ class _Search:
         solver.parameters.max_time_in_seconds = seconds
         solver.parameters.num_workers = 1
         solver.parameters.random_seed = self.seed
+        # the LP relaxation of every linear row: the links' time lags propagate through it
+        # (medium_cells_dev-1 and -2 in 19 s and 26 s instead of 38 s and none in 48 s)
+        solver.parameters.linearization_level = 2
         status = _solve(solver, built.model, self.stop)
         self.solves += 1
         _log.debug(

@@ -8,6 +8,8 @@ master LP of the anytime run for the choices and zone sides.
 
 from __future__ import annotations
 
+import time
+
 import pytest
 
 from robocell_cli.cell.graph import CellGraph, build_graph
@@ -134,3 +136,18 @@ def test_the_anytime_run_starts_from_it_where_the_default_choices_give_none() ->
     assert result.schedule is not None and result.check is not None and result.check.ok
     assert result.search is not None
     assert result.search.history[0].source.startswith("construction (zone sides")
+
+
+@pytest.mark.slow  # the 8-robot cell's import and graph: about 4 s
+@requires_shared_data("bukata/generator/medium_cells_dev.xml.xz")
+def test_a_stop_ends_a_running_solve_at_once() -> None:
+    """The 8-robot field instance takes CP-SAT seconds per solve: a stop after 0.3 s ends
+    the search within a second (CpSolver.stop_search from the watching thread)."""
+    graph = build_graph(import_bukata(SHARED_DATA / "bukata/generator/medium_cells_dev.xml.xz")[0])
+    assert graph.cell.cycle_time is not None
+    started = time.perf_counter()
+    found = construct_schedule(
+        graph, graph.cell.cycle_time, 60.0, stop=lambda: time.perf_counter() > started + 0.3
+    )
+    assert found.schedule is None and not found.infeasible
+    assert found.seconds < 1.5
