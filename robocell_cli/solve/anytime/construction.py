@@ -147,7 +147,7 @@ class _Construction(_Search):
             # the restricted time MILP is the default choices' time MILP: none at this cycle
             # time (or none found in time); the time MILP chooses the alternatives
             choices = None
-        if cycle is not None and graph.has_alternatives and self._cpsat_schedule(cycle, budget):
+        if cycle is not None and self._cpsat_schedule(cycle, budget):
             return cycle
         while not self.interrupt.is_set:
             _log.debug("time loop: %d zones", len(resolutions))
@@ -234,7 +234,8 @@ class _Construction(_Search):
 
     def _cpsat_schedule(self, cycle: float, budget: float) -> bool:
         """A first schedule from CP-SAT (solve/anytime/cpsat.py) within ``budget``, where
-        the default choices give none: the time MILP finds none on the field's large cells."""
+        the default choices give none (or there are none, nothing being chosen): the time
+        MILP finds none on the field's large cells."""
         seconds = min(budget, self.deadline) - time.perf_counter()
         if seconds <= 0 or self.interrupt.is_set:
             return False

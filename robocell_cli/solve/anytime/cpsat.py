@@ -284,6 +284,9 @@ class _Search:
         # the LP relaxation of every linear row: the links' time lags propagate through it
         # (medium_cells_dev-1 and -2 in 19 s and 26 s instead of 38 s and none in 48 s)
         solver.parameters.linearization_level = 2
+        # CP-SAT would take over SIGINT while it solves (and the process then dies of it):
+        # robocell's handlers stop it through the run's interrupt instead
+        solver.parameters.catch_sigint_signal = False
         status = _solve(solver, built.model, self.stop)
         self.solves += 1
         _log.debug(
