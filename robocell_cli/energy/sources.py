@@ -196,42 +196,32 @@ def measured_energy(
         Listing every vertex without an energy profile, samples with energy or waiting
         powers.
     """
-    cell = graph.cell
     problems: list[str] = []
     out: dict[int, VertexEnergy] = {}
     for gv in graph.real_vertices:
-        vertex = cell.find_vertex(gv.name)
-        if gv.chooses:
-            # every vertex and every path is checked, so that one error lists them all
-            power = _alternative_power_problems(graph, gv)
-            try:
-                energy = _alternative_energy(graph, gv, tolerance_fraction)
-            except EnergyDataError as exc:
-                problems.extend(power + exc.problems)
-                continue
-            problems.extend(power)
-            if not problems:
-                out[gv.index] = energy
-            continue
-        if gv.power_before is None or gv.power_after is None:
-            problems.append(f"vertex {gv.name!r}: no wait_power {{before, after}} (W)")
+        # every vertex and every path is checked, so that one error lists them all
+        power = _power_problems(graph, gv)
         try:
-            polynomial, fit = vertex_polynomial(cell, vertex)
+            energy = _vertex_energy(graph, gv, tolerance_fraction)
         except EnergyDataError as exc:
-            problems.extend(exc.problems)
+            problems.extend(power + exc.problems)
             continue
-        if problems:
-            continue
-        profile = make_profile(polynomial, (gv.dm_min, gv.dm_max), name=gv.name)
-        out[gv.index] = _with_cuts(
-            gv, profile, "fit" if fit else "profile", fit, tolerance_fraction
-        )
+        problems.extend(power)
+        if not problems:
+            out[gv.index] = energy
     if problems:
         raise EnergyDataError(problems)
     return out
 
 
-def _alternative_power_problems(graph: CellGraph, gv: GraphVertex) -> list[str]:
+def _power_problems(graph: CellGraph, gv: GraphVertex) -> list[str]:
+    """What the waiting prices of ``gv`` lack: a vertex of a robot that does not choose
+    needs its ``wait_power``, one that chooses a power at each position (and where its
+    prior wait is spent)."""
+    if not gv.chooses:
+        if gv.power_before is None or gv.power_after is None:
+            return [f"vertex {gv.name!r}: no wait_power {{before, after}} (W)"]
+        return []
     missing = [p.name for p in gv.positions if p.power is None]
     if missing:
         return [f"vertex {gv.name!r}: no waiting power (W) at positions {missing}"]
@@ -242,10 +232,9 @@ def _alternative_power_problems(graph: CellGraph, gv: GraphVertex) -> list[str]:
     return []
 
 
-def _alternative_energy(
-    graph: CellGraph, gv: GraphVertex, tolerance_fraction: float
-) -> VertexEnergy:
-    """A vertex of a robot with alternatives: one profile and tangent family per path."""
+def _vertex_energy(graph: CellGraph, gv: GraphVertex, tolerance_fraction: float) -> VertexEnergy:
+    """One profile and tangent family per path into ``gv`` (its one movement's when it
+    declares none), its P_N per path and P_W per position."""
     cell = graph.cell
     vertex = cell.find_vertex(gv.name)
     paths = []
@@ -259,9 +248,8 @@ def _alternative_energy(
         except EnergyDataError as exc:
             problems.extend(exc.problems)
             continue
-        profile = make_profile(
-            polynomial, (gp.dm_min, gp.dm_max), name=f"{gv.name} path {gp.label}"
-        )
+        label = gv.name if vertex.paths is None else f"{gv.name} path {gp.label}"
+        profile = make_profile(polynomial, (gp.dm_min, gp.dm_max), name=label)
         tolerance = default_tolerance(profile, tolerance_fraction)
         cuts = profile.tangent_cuts(tolerance)
         paths.append(
@@ -292,26 +280,6 @@ def prior_wait_power(graph: CellGraph, gv: GraphVertex, path: GraphPath) -> floa
     if gv.power_before is not None:
         return float(gv.power_before)
     return float(graph.vertices[path.tail].positions[path.tail_position].power or 0.0)
-
-
-def _with_cuts(
-    gv: GraphVertex,
-    profile: EnergyProfile,
-    source: str,
-    fit: FitResult | None,
-    tolerance_fraction: float,
-) -> VertexEnergy:
-    tolerance = default_tolerance(profile, tolerance_fraction)
-    return VertexEnergy.single(
-        gv.index,
-        gv.name,
-        profile,
-        profile.tangent_cuts(tolerance),
-        float(gv.power_before or 0.0),
-        float(gv.power_after or 0.0),
-        source,
-        fit,
-    )
 
 
 def speed_map(cell: Cell, vertex: Vertex | Path) -> SpeedDurationMap | None:

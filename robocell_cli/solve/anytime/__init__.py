@@ -16,17 +16,20 @@ whole by ``AnytimeOptions.time_limit`` s:
    greedily on the cell restricted to those choices
    (:func:`~robocell_cli.solve.greedy.greedy_zone_sides`; the restricted time MILP where
    greedy sides fail): the first schedule comes quickly, and the search frees the
-   alternatives neighbourhood by neighbourhood.  If the default choices have no schedule,
-   the time MILP chooses; if none comes within its share of the time, the master MILP
-   looks for a first schedule.  The energy data is computed in a thread meanwhile.
+   alternatives neighbourhood by neighbourhood.  If the default choices have no schedule
+   (or there are none), the CP-SAT construction looks for one
+   (:mod:`~robocell_cli.solve.anytime.cpsat`), then the time MILP chooses; if none comes
+   within its share of the time, the master MILP looks for a first schedule.  The energy
+   data is computed in a thread meanwhile.
 3. **Construction.**  The zone sides (order variables x_k) and every other integer variable
    that the time MILP shares by name (alternative selections, when present) are read from
    the time-optimal schedule (a *time-optimal relaxation* of the energy problem); the master
    with those fixed and every idle mode at motors-on is an LP whose optimum is the first
    collision-free schedule.  If that fails, the master is solved for its first solution.
-4. **Relaxation without zones** (cells with alternatives).  The master without its
-   collision zones: its bound is a lower bound (on large cells above the full MILP's), and
-   its alternatives, energy-optimal but for the collisions, make a second construction:
+4. **Relaxation without zones** (every cell).  The master without its collision zones:
+   its bound is a lower bound (on large cells above the full MILP's), its robots' energies
+   steer the search, and where robots choose, its alternatives, energy-optimal but for the
+   collisions, make a second construction:
    greedy zone sides on the cell restricted to them, the master's LP, then a neighbourhood
    freeing every zone side and idle mode.  With two threads it runs in the bound thread
    alongside steps 1-3 (from the start when the cycle time is given), and the search waits

@@ -117,23 +117,21 @@ def construct_schedule(
         )
         return outcome
     try:
-        while not search.out_of_time():
-            solved = search.place_all()
-            if solved is None:
-                break
+        # place_all restarts by itself until it is out of time or proves infeasibility
+        solved = search.place_all()
+        if solved is not None:
             built, solver = solved
             schedule, choices = built.read(solver)
             left = zones_too_close(graph, schedule)
             if left:  # a rounding slip would show here, never silently
                 outcome.notes.append(f"CP-SAT construction: {len(left)} zone(s) violated")
-                break
-            outcome.schedule, outcome.choices = schedule, choices
-            outcome.notes.append(
-                f"first schedule: CP-SAT construction in {time.perf_counter() - started:.1f} s "
-                f"({search.solves} solves, {search.freed} held orders freed, "
-                f"{search.restarts} restarts)"
-            )
-            break
+            else:
+                outcome.schedule, outcome.choices = schedule, choices
+                outcome.notes.append(
+                    f"first schedule: CP-SAT construction in "
+                    f"{time.perf_counter() - started:.1f} s ({search.solves} solves, "
+                    f"{search.freed} held orders freed, {search.restarts} restarts)"
+                )
     except InfeasibleRounding as exc:
         search.infeasible_with = f"({exc})"
     if search.infeasible_with:
