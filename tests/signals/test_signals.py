@@ -178,7 +178,10 @@ def _optimise_with_program(tmp_path: Path, name: str, script: str) -> subprocess
 
 
 def _pids(directory: Path, prefix: str) -> list[int]:
-    return [int(p.read_text().split()[0]) for p in directory.glob(f"{prefix}-*.pid")]
+    """The pids the programs wrote so far (a file just created may still be empty: the
+    program writing it runs at the same time)."""
+    texts = (p.read_text().split() for p in directory.glob(f"{prefix}-*.pid"))
+    return [int(words[0]) for words in texts if words]
 
 
 def test_sigterm_to_optimise_ends_the_command_simulator_program(tmp_path: Path) -> None:
